@@ -1,0 +1,101 @@
+#pragma once
+// A contact model: one normal law composed with one tangential law (either may be the empty law),
+// with the union of their histories. A model without friction costs no tangential work or memory.
+
+#include <algorithm>
+#include <type_traits>
+
+#include "powdem/contact/concepts.hpp"
+#include "powdem/contact/no_law.hpp"
+#include "powdem/contact/normal_response.hpp"
+#include "powdem/contact/pair_properties.hpp"
+#include "powdem/core/types.hpp"
+
+namespace powdem {
+
+// The geometry of one contact for one step, as the caller (engine or harness) measures it.
+template <Real T>
+struct ContactKinematics {
+    T overlap{};                                                  // h = r_p + r_q - |x_q - x_p|
+    Vector3<T> normal = Vector3<T>::UnitX();                      // unit, from the first particle to the second
+    Vector3<T> tangential_increment = Vector3<T>::Zero();         // relative displacement of the first particle
+};
+
+template <Real T>
+struct ContactForce {
+    NormalResponse<T> normal;                      // N along -normal on the first particle
+    Vector3<T> tangential = Vector3<T>::Zero();    // on the first particle
+    // Total force on the first particle; the second gets the opposite.
+    [[nodiscard]] Vector3<T> on_first(const Vector3<T>& n) const { return -normal.force * n + tangential; }
+};
+
+namespace detail {
+
+// Both histories side by side; an empty one takes no room. When both are empty the whole history
+// is empty too (two members of the same empty type could not share an address, so that case holds
+// its empty members as statics).
+template <class NormalHistory, class TangentialHistory,
+          bool both_empty = std::is_empty_v<NormalHistory> && std::is_empty_v<TangentialHistory>>
+struct CombinedHistory {
+    [[no_unique_address]] NormalHistory normal{};
+    [[no_unique_address]] TangentialHistory tangential{};
+};
+
+template <class NormalHistory, class TangentialHistory>
+struct CombinedHistory<NormalHistory, TangentialHistory, true> {
+    static inline NormalHistory normal{};
+    static inline TangentialHistory tangential{};
+};
+
+}  // namespace detail
+
+template <NormalLaw Normal, TangentialLaw Tangential = NoTangentialForce<typename Normal::scalar_type>>
+    requires std::same_as<typename Normal::scalar_type, typename Tangential::scalar_type>
+class ContactModel {
+public:
+    using scalar_type = typename Normal::scalar_type;
+    using normal_law = Normal;
+    using tangential_law = Tangential;
+    using history_type = detail::CombinedHistory<typename Normal::history_type, typename Tangential::history_type>;
+    static constexpr bool has_tangential = !std::is_same_v<Tangential, NoTangentialForce<scalar_type>>;
+
+    explicit ContactModel(Normal normal = Normal{}, Tangential tangential = Tangential{})
+        : normal_(std::move(normal)), tangential_(std::move(tangential)) {}
+
+    [[nodiscard]] const Normal& normal() const noexcept { return normal_; }
+    [[nodiscard]] const Tangential& tangential() const noexcept { return tangential_; }
+
+    [[nodiscard]] ContactForce<scalar_type> evaluate(const ContactKinematics<scalar_type>& k,
+                                                     const PairProperties<scalar_type>& pair,
+                                                     history_type& history) const noexcept {
+        ContactForce<scalar_type> out;
+        out.normal = normal_.evaluate(k.overlap, pair, history.normal);
+        if constexpr (has_tangential) {
+            out.tangential = tangential_.evaluate(k.normal, k.tangential_increment, out.normal, pair, history.tangential);
+        }
+        return out;
+    }
+
+    // The larger of the normal and tangential stiffness, for the critical time step.
+    [[nodiscard]] scalar_type stiffness(scalar_type overlap, const PairProperties<scalar_type>& pair,
+                                        const history_type& history) const noexcept {
+        const scalar_type kn = normal_.stiffness(overlap, pair, history.normal);
+        if constexpr (!has_tangential) {
+            return kn;
+        } else {
+            auto scratch = history.normal;  // the state is not advanced by a stiffness query
+            const auto response = normal_.evaluate(overlap, pair, scratch);
+            return std::max(kn, tangential_.stiffness(response, pair));
+        }
+    }
+
+    [[nodiscard]] scalar_type interaction_range(const PairProperties<scalar_type>& pair) const noexcept {
+        return normal_.interaction_range(pair);
+    }
+
+private:
+    [[no_unique_address]] Normal normal_;
+    [[no_unique_address]] Tangential tangential_;
+};
+
+}  // namespace powdem

@@ -1,0 +1,97 @@
+#pragma once
+// Coulomb friction with a sticking spring (Eq. 14, model.md section 4).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "powdem/contact/normal_response.hpp"
+#include "powdem/contact/pair_properties.hpp"
+#include "powdem/core/error.hpp"
+#include "powdem/core/types.hpp"
+
+namespace powdem {
+
+// The elastic tangential spring of a contact: the elongation xi, kept in the contact plane.
+// Plain array storage keeps the history trivially copyable (flat stores, binary checkpoints).
+template <Real T>
+struct TangentialSpring {
+    std::array<T, 3> elongation{};
+
+    [[nodiscard]] Eigen::Map<Vector3<T>> vector() noexcept { return Eigen::Map<Vector3<T>>(elongation.data()); }
+    [[nodiscard]] Eigen::Map<const Vector3<T>> vector() const noexcept {
+        return Eigen::Map<const Vector3<T>>(elongation.data());
+    }
+};
+
+// What limits sliding when the normal load is tensile (adhesive, N < 0). The paper writes
+// T = -mu N t for compressive N only.
+enum class TensileSliding : std::uint8_t {
+    absolute_load,  // |T| <= mu |N|: an adhered contact in tension still resists sliding (default)
+    free,           // |T| <= mu max(N, 0): no tangential resistance in tension
+};
+
+// Sticking: T = -k_t xi with k_t = stiffness_ratio * 2 E_pq a, a multiple of the elastic normal
+// stiffness at the current contact radius (2 E_pq a is dN/dh of Hertz and of elastic unloading).
+// Sliding (Eq. 14): when |k_t xi| exceeds mu N_limit the force is mu N_limit along -xi, and the
+// spring is shortened to match, so that |T| never exceeds the Coulomb bound. Each step the spring
+// is first rotated into the current contact plane (keeping its length), then the tangential part
+// of the relative displacement increment is added. A contact out of touch (a = 0) resets it.
+template <Real T>
+class CoulombFriction {
+public:
+    using scalar_type = T;
+    using history_type = TangentialSpring<T>;
+
+    explicit CoulombFriction(T friction_coefficient, T stiffness_ratio = T(1),
+                             TensileSliding tensile = TensileSliding::absolute_load)
+        : mu_(require_non_negative("friction_coefficient", friction_coefficient)),
+          ratio_(require_positive("stiffness_ratio", stiffness_ratio)),
+          tensile_(tensile) {}
+
+    [[nodiscard]] T friction_coefficient() const noexcept { return mu_; }
+    [[nodiscard]] T stiffness_ratio() const noexcept { return ratio_; }
+    [[nodiscard]] TensileSliding tensile_sliding() const noexcept { return tensile_; }
+
+    // The largest tangential force the contact can carry under normal load N.
+    [[nodiscard]] T sliding_limit(T normal_force) const noexcept {
+        return mu_ * (tensile_ == TensileSliding::absolute_load ? std::abs(normal_force) : std::max(normal_force, T(0)));
+    }
+
+    [[nodiscard]] T stiffness(const NormalResponse<T>& normal, const PairProperties<T>& pair) const noexcept {
+        return ratio_ * T(2) * pair.effective_modulus * normal.contact_radius;
+    }
+
+    // Tangential force on the first particle; n is the unit normal from the first to the second,
+    // increment the relative displacement of the first particle's contact point over the step.
+    [[nodiscard]] Vector3<T> evaluate(const Vector3<T>& n, const Vector3<T>& increment, const NormalResponse<T>& normal,
+                                      const PairProperties<T>& pair, history_type& history) const noexcept {
+        Eigen::Map<Vector3<T>> xi = history.vector();
+        if (!in_contact(normal.state) || !(normal.contact_radius > T(0))) {
+            xi.setZero();
+            return Vector3<T>::Zero();
+        }
+        const T length = xi.norm();
+        xi -= n.dot(xi) * n;  // rotate into the current plane, keeping the length
+        const T projected = xi.norm();
+        if (projected > T(0)) xi *= length / projected;
+        xi += increment - n.dot(increment) * n;
+        const T k = stiffness(normal, pair);
+        Vector3<T> force = -k * xi;
+        const T limit = sliding_limit(normal.force);
+        const T magnitude = force.norm();
+        if (magnitude > limit) {
+            force *= limit / magnitude;
+            xi = -force / k;
+        }
+        return force;
+    }
+
+private:
+    T mu_;
+    T ratio_;
+    TensileSliding tensile_;
+};
+
+}  // namespace powdem

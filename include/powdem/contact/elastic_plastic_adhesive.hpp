@@ -1,0 +1,203 @@
+#pragma once
+// The history-carrying normal law of one soft contact (model.md sections 2-3): Hertz loading,
+// plastic similarity loading with h0 tracking the maximum, Mesarovic-Johnson elastic unloading with
+// adhesion, partial reloading along the same elastic curve, snap, separation, re-contact and
+// plastic reloading past h0. Hard-hard pairs (Sigma_pq = +inf) stay on Hertz.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+
+#include <boost/math/tools/toms748_solve.hpp>
+
+#include "powdem/contact/adhesion_regime.hpp"
+#include "powdem/contact/hertz.hpp"
+#include "powdem/contact/mesarovic_johnson.hpp"
+#include "powdem/contact/normal_response.hpp"
+#include "powdem/contact/pair_properties.hpp"
+#include "powdem/contact/plastic_similarity.hpp"
+#include "powdem/core/types.hpp"
+
+namespace powdem {
+
+// How adhesion enters elastic unloading.
+enum class AdhesionModel : std::uint8_t {
+    none,                     // first term of Eq. 11 only; compiled without any adhesion work
+    paper,                    // Eq. 9-13 as published: h_u from Eq. 10, snap at the load maximum (Eq. 13)
+    displacement_consistent,  // section 3 (i): h_u + sqrt(2 pi w a / E_pq), fails where dh/da = 0
+};
+
+// Per-contact memory of ElasticPlasticAdhesive. Default-constructed = a pair never touched.
+template <Real T>
+struct ElasticPlasticHistory {
+    T max_indentation{};      // h0: the largest overlap reached plastically; 0 while never plastic
+    T adhesion_parameter{};   // c (Eq. 6) of the current unloading branch
+    T detach_radius_ratio{};  // x at which the current branch detaches (Eq. 13 or its variant)
+    T touch_indentation{};    // overlap above which a detached pair is in contact again
+    NormalState state = NormalState::separated;
+};
+
+template <Real T, AdhesionModel Adhesion = AdhesionModel::paper>
+class ElasticPlasticAdhesive {
+public:
+    using scalar_type = T;
+    using history_type = ElasticPlasticHistory<T>;
+    static constexpr AdhesionModel adhesion_model = Adhesion;
+
+    explicit ElasticPlasticAdhesive(PlasticSimilarity<T> loading = PlasticSimilarity<T>{}) : loading_(loading) {}
+
+    [[nodiscard]] const PlasticSimilarity<T>& loading() const noexcept { return loading_; }
+
+    [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
+        switch (history.state) {
+            case NormalState::separated:
+            case NormalState::elastic: return never_plastic(h, pair, history);
+            case NormalState::plastic:
+            case NormalState::unloading: return adhesive_branch(h, pair, history);
+            case NormalState::detached:
+            case NormalState::reformed: return after_detachment(h, pair, history);
+        }
+        return {};
+    }
+
+    // Upper bound of dN/dh: Hertz 2 E a while never plastic; otherwise the elastic unloading
+    // stiffness 2 E_pq a0, the stiffest branch of a plastic contact (it exceeds 6 pi c2 Sigma r).
+    [[nodiscard]] T stiffness(T h, const PairProperties<T>& pair, const history_type& history) const noexcept {
+        if (history.max_indentation == T(0)) return Hertz<T>{}.stiffness(h, pair, NoHistory{});
+        const T a0 = loading_.plastic_contact_radius(history.max_indentation, pair);
+        return std::max(T(2) * pair.effective_modulus * a0, loading_.plastic_stiffness(pair));
+    }
+
+    [[nodiscard]] T interaction_range(const PairProperties<T>&) const noexcept { return T(0); }
+
+    // a0 of the contact's plastic history (0 if never plastic).
+    [[nodiscard]] T plastic_contact_radius(const PairProperties<T>& pair, const history_type& history) const noexcept {
+        return history.max_indentation > T(0) ? loading_.plastic_contact_radius(history.max_indentation, pair) : T(0);
+    }
+
+    // The regime of the current unloading branch's c, for reporting contacts outside the model.
+    [[nodiscard]] static AdhesionRegime adhesion_regime(const history_type& history) noexcept {
+        return classify_adhesion(history.adhesion_parameter);
+    }
+
+private:
+    static constexpr bool adhesive = Adhesion != AdhesionModel::none;
+
+    NormalResponse<T> never_plastic(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
+        if (!(h > T(0))) {
+            history.state = NormalState::separated;
+            return {T(0), T(0), NormalState::separated};
+        }
+        if (h <= loading_.yield_indentation(pair)) {
+            history.state = NormalState::elastic;
+            return {Hertz<T>::force(h, pair), Hertz<T>::contact_radius(h, pair), NormalState::elastic};
+        }
+        return plastic(h, pair, history);
+    }
+
+    NormalResponse<T> plastic(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
+        history.max_indentation = h;
+        history.state = NormalState::plastic;
+        return {loading_.plastic_force(h, pair), loading_.plastic_contact_radius(h, pair), NormalState::plastic};
+    }
+
+    ElasticUnloading<T> unloading_of(const PairProperties<T>& pair, const history_type& history, bool with_adhesion) const noexcept {
+        // Fields are trusted here: pair properties were validated where they were built.
+        ElasticUnloading<T> u = unchecked_unloading(pair.contact_pressure(),
+                                                    loading_.plastic_contact_radius(history.max_indentation, pair),
+                                                    pair.effective_modulus, with_adhesion ? pair.work_of_adhesion : T(0));
+        return u;
+    }
+
+    // The unloading branch starts: fix c and where the branch detaches (Eq. 6, 13).
+    void begin_unloading(const ElasticUnloading<T>& u, history_type& history) const noexcept {
+        history.state = NormalState::unloading;
+        const T h0 = history.max_indentation;
+        const T residual = h0 - u.full_recovery();  // overlap where the unloaded surfaces just touch
+        if constexpr (!adhesive) {
+            history.adhesion_parameter = T(0);
+            history.detach_radius_ratio = T(0);
+            history.touch_indentation = residual;
+        } else {
+            const T c = u.adhesion_parameter();
+            history.adhesion_parameter = c;
+            if constexpr (Adhesion == AdhesionModel::paper) {
+                history.detach_radius_ratio = c > T(0) ? snap_radius_ratio(c) : T(0);
+                // Eq. 9-10 leave no gap at the snap: the detached surfaces are taken to touch again
+                // at the overlap where they snapped (above the residual overlap).
+                history.touch_indentation =
+                    std::max(residual, h0 - u.recovered_indentation(history.detach_radius_ratio));
+            } else {
+                history.detach_radius_ratio = c > T(0) ? consistent_failure_radius_ratio(c) : T(0);
+                // The adhesive punch displacement opens a real gap at failure: the surfaces meet
+                // again at the residual overlap, with zero force.
+                history.touch_indentation =
+                    std::max(residual, h0 - u.consistent_recovered_indentation(history.detach_radius_ratio));
+            }
+        }
+    }
+
+    NormalResponse<T> adhesive_branch(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
+        if (h >= history.max_indentation) return plastic(h, pair, history);
+        const ElasticUnloading<T> u = unloading_of(pair, history, adhesive);
+        if (history.state == NormalState::plastic) begin_unloading(u, history);
+        const T recovered = history.max_indentation - h;  // Eq. 9: h_u = h0 - h
+        const T a0 = u.plastic_contact_radius();
+        if constexpr (Adhesion == AdhesionModel::displacement_consistent) {
+            // The contact radius stays a0 while the punch alone gives way (stiffness 2 E a0), which
+            // makes the force continuous at the onset of unloading.
+            const T band = u.punch_displacement(T(1));
+            if (recovered <= band) {
+                return {u.initial_load() - T(2) * u.effective_modulus() * a0 * recovered, a0, NormalState::unloading};
+            }
+            const T x_fail = history.detach_radius_ratio;
+            if (recovered >= u.consistent_recovered_indentation(x_fail)) return detach(history);
+            const T x = consistent_radius_ratio(u, recovered, x_fail);
+            return {u.load(x), x * a0, NormalState::unloading};
+        } else {
+            const T x = u.radius_ratio(recovered);  // inverse of Eq. 10
+            if (x <= history.detach_radius_ratio) return detach(history);
+            return {u.load(x), x * a0, NormalState::unloading};  // Eq. 11
+        }
+    }
+
+    NormalResponse<T> after_detachment(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
+        if (h >= history.max_indentation) return plastic(h, pair, history);
+        if (h <= history.touch_indentation) return detach(history);
+        // Re-contact (not specified by the paper; our choice, model.md section 3): the re-formed
+        // contact follows the elastic unloading curve of the same h0 without adhesion, reversibly,
+        // until h exceeds h0 and it turns plastic again. In the paper's law the force steps from 0 to
+        // N_u(x_snap) without adhesion at re-touch; the law stays conservative (a function of h).
+        const ElasticUnloading<T> u = unloading_of(pair, history, false);
+        const T x = u.radius_ratio(history.max_indentation - h);
+        history.state = NormalState::reformed;
+        return {u.load_without_adhesion(x), x * u.plastic_contact_radius(), NormalState::reformed};
+    }
+
+    static NormalResponse<T> detach(history_type& history) noexcept {
+        history.state = NormalState::detached;
+        return {T(0), T(0), NormalState::detached};
+    }
+
+    // Solves h_u(x) + sqrt(2 pi w x a0 / E) = recovered on [x_fail, 1], where it is monotone.
+    static T consistent_radius_ratio(const ElasticUnloading<T>& u, T recovered, T x_fail) noexcept {
+        auto g = [&](T x) { return u.consistent_recovered_indentation(x) - recovered; };
+        const T g_lo = g(x_fail);
+        const T g_hi = g(T(1));
+        if (!(g_lo > T(0)) || !(g_hi < T(0))) return g_lo > T(0) ? T(1) : x_fail;
+        std::uintmax_t iterations = 100;
+        const auto tolerance = boost::math::tools::eps_tolerance<T>(std::numeric_limits<T>::digits - 3);
+        const auto [lo, hi] = boost::math::tools::toms748_solve(g, x_fail, T(1), g_lo, g_hi, tolerance, iterations);
+        return lo + (hi - lo) / T(2);
+    }
+
+    static ElasticUnloading<T> unchecked_unloading(T p0, T a0, T e, T w) noexcept {
+        return ElasticUnloading<T>(typename ElasticUnloading<T>::unchecked_tag{}, p0, a0, e, w);
+    }
+
+    PlasticSimilarity<T> loading_;
+};
+
+}  // namespace powdem

@@ -1,0 +1,44 @@
+#pragma once
+// Hertz elastic contact (model.md section 2): reversible, no adhesion, no memory. The only law of
+// hard-hard pairs, and the start of every soft contact.
+
+#include <algorithm>
+#include <cmath>
+
+#include "powdem/contact/normal_response.hpp"
+#include "powdem/contact/pair_properties.hpp"
+#include "powdem/core/types.hpp"
+
+namespace powdem {
+
+template <Real T>
+class Hertz {
+public:
+    using scalar_type = T;
+    using history_type = NoHistory;
+
+    // N_H = (4/3) E_pq sqrt(r_pq) h^(3/2)
+    [[nodiscard]] static T force(T h, const PairProperties<T>& pair) noexcept {
+        if (!(h > T(0))) return T(0);
+        return T(4) / T(3) * pair.effective_modulus * std::sqrt(pair.effective_radius) * h * std::sqrt(h);
+    }
+
+    // a^2 = r_pq h
+    [[nodiscard]] static T contact_radius(T h, const PairProperties<T>& pair) noexcept {
+        return h > T(0) ? std::sqrt(pair.effective_radius * h) : T(0);
+    }
+
+    [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type&) const noexcept {
+        if (!(h > T(0))) return {T(0), T(0), NormalState::separated};
+        return {force(h, pair), contact_radius(h, pair), NormalState::elastic};
+    }
+
+    // dN/dh = 2 E_pq a
+    [[nodiscard]] T stiffness(T h, const PairProperties<T>& pair, const history_type&) const noexcept {
+        return T(2) * pair.effective_modulus * contact_radius(h, pair);
+    }
+
+    [[nodiscard]] T interaction_range(const PairProperties<T>&) const noexcept { return T(0); }
+};
+
+}  // namespace powdem
