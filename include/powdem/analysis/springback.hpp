@@ -19,6 +19,7 @@ inline constexpr T initial_relative_density = T(0.637);
 template <Real T>
 [[nodiscard]] T mean_indentation(T radius, T relative_density, T initial_density = initial_relative_density<T>) {
     require_positive("radius", radius);
+    require_in_range("initial_density", initial_density, T(0), Bound::open, T(1), Bound::closed);
     require_in_range("relative_density", relative_density, initial_density, Bound::closed, T(1), Bound::closed);
     return T(2) * radius * (T(1) - std::cbrt(initial_density / relative_density));
 }
@@ -26,6 +27,9 @@ template <Real T>
 // Eq. 17 solved for D: the relative density at which the mean overlap is h0 - h_u.
 template <Real T>
 [[nodiscard]] T relative_density_at_overlap(T radius, T overlap, T initial_density = initial_relative_density<T>) {
+    require_positive("radius", radius);
+    require_in_range("overlap", overlap, T(0), Bound::closed, T(2) * radius, Bound::open);
+    require_in_range("initial_density", initial_density, T(0), Bound::open, T(1), Bound::closed);
     const T s = T(1) - overlap / (T(2) * radius);
     return initial_density / (s * s * s);
 }
@@ -34,6 +38,7 @@ template <Real T>
 template <Real T>
 [[nodiscard]] T mean_plastic_contact_radius(T radius, T relative_density, T similarity_constant = PlasticSimilarity<T>::default_similarity_constant,
                                             T initial_density = initial_relative_density<T>) {
+    require_positive("similarity_constant", similarity_constant);
     return std::sqrt(similarity_constant * radius * mean_indentation(radius, relative_density, initial_density));
 }
 
@@ -66,6 +71,7 @@ template <Real T>
 // has no root (c > 0.540): the average contact is already tensile at the onset of unloading.
 template <Real T>
 [[nodiscard]] std::optional<T> adhesive_springback(T cohesionless, T adhesion_parameter) {
+    require_non_negative("cohesionless_springback", cohesionless);
     const auto x0 = zero_load_radius_ratio(adhesion_parameter);
     if (!x0) return std::nullopt;
     return cohesionless * std::sqrt((T(1) - *x0) * (T(1) + *x0));
@@ -77,6 +83,7 @@ template <Real T>
 [[nodiscard]] T mean_adhesion_parameter(T work_of_adhesion, T effective_modulus, T contact_pressure, T radius,
                                         T relative_density,
                                         T similarity_constant = PlasticSimilarity<T>::default_similarity_constant) {
+    require_non_negative("work_of_adhesion", work_of_adhesion);
     return adhesion_parameter(work_of_adhesion, effective_modulus, contact_pressure,
                               mean_plastic_contact_radius(radius, relative_density, similarity_constant));
 }

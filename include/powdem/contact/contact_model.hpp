@@ -34,11 +34,42 @@ namespace detail {
 // Both histories side by side; an empty one takes no room. When both are empty the whole history
 // is empty too (two members of the same empty type could not share an address, so that case holds
 // its empty members as statics).
+template <class H>
+bool part_active(const H& h) noexcept {
+    if constexpr (std::is_empty_v<H>) {
+        return false;
+    } else if constexpr (requires { h.active(); }) {
+        return h.active();
+    } else {
+        return !(h == H{});
+    }
+}
+
+template <class H>
+void part_swap_roles(H& h) noexcept {
+    if constexpr (requires { h.swap_roles(); }) h.swap_roles();
+}
+
+template <class H>
+inline constexpr bool part_swap_symmetric = std::is_empty_v<H> || requires { requires H::swap_symmetric; };
+
 template <class NormalHistory, class TangentialHistory,
           bool both_empty = std::is_empty_v<NormalHistory> && std::is_empty_v<TangentialHistory>>
 struct CombinedHistory {
     [[no_unique_address]] NormalHistory normal{};
     [[no_unique_address]] TangentialHistory tangential{};
+
+    // Active (must not be dropped by a contact store) when either part is.
+    [[nodiscard]] bool active() const noexcept { return part_active(normal) || part_active(tangential); }
+    // Exchanging which particle is first: each part that stores oriented data reverses it.
+    void swap_roles() noexcept {
+        static_assert(part_swap_symmetric<NormalHistory> || requires(NormalHistory& h) { h.swap_roles(); },
+                      "a normal history with oriented data needs swap_roles()");
+        static_assert(part_swap_symmetric<TangentialHistory> || requires(TangentialHistory& h) { h.swap_roles(); },
+                      "a tangential history with oriented data needs swap_roles()");
+        part_swap_roles(normal);
+        part_swap_roles(tangential);
+    }
 };
 
 template <class NormalHistory, class TangentialHistory>

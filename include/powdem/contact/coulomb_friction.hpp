@@ -19,6 +19,12 @@ template <Real T>
 struct TangentialSpring {
     std::array<T, 3> elongation{};
 
+    // The spring is stored for the first particle; exchanging the roles reverses it.
+    void swap_roles() noexcept {
+        for (T& e : elongation) e = -e;
+    }
+    [[nodiscard]] bool active() const noexcept { return elongation != std::array<T, 3>{}; }
+
     [[nodiscard]] Eigen::Map<Vector3<T>> vector() noexcept { return Eigen::Map<Vector3<T>>(elongation.data()); }
     [[nodiscard]] Eigen::Map<const Vector3<T>> vector() const noexcept {
         return Eigen::Map<const Vector3<T>>(elongation.data());

@@ -21,6 +21,9 @@ namespace powdem {
 // precision near r = a and a = a0. For r > a0 the modulus r/a0 exceeds 1 while k sin(phi) = x <= 1;
 // the reciprocal-modulus transformation E(phi,k) = k E(beta,1/k) - (k - 1/k) F(beta,1/k) with
 // sin(beta) = k sin(phi) = x brings it back into Boost.Math's domain.
+// For small a/a0 the profile inside the contact is a difference of terms of order 1 giving a
+// result of order x^2: its relative accuracy falls like 1/x^2 while the absolute accuracy stays
+// at a few ulps of p0 a0 / E (an intrinsic conditioning of Eq. 7-8, not of the evaluation).
 template <Real T>
 [[nodiscard]] T crown_profile(const ElasticUnloading<T>& contact, T r, T a) {
     using boost::math::ellint_1;

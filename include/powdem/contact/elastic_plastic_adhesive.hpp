@@ -3,6 +3,17 @@
 // plastic similarity loading with h0 tracking the maximum, Mesarovic-Johnson elastic unloading with
 // adhesion, partial reloading along the same elastic curve, snap, separation, re-contact and
 // plastic reloading past h0. Hard-hard pairs (Sigma_pq = +inf) stay on Hertz.
+//
+// Force jumps, all documented and all at fixed h (none creates work over a cycle):
+//   - onset of unloading (paper model): N drops by the adhesion term 2 sqrt(2 pi w E) a0^(3/2),
+//     since loading neglects adhesion (model.md section 3); a partial reload that passes h0 again
+//     steps back up by the same amount onto the plastic line;
+//   - snap (Eq. 13): from the pull-off load to 0;
+//   - re-touch (paper model): from 0 to N_u(x_snap) without adhesion (see after_detachment).
+// The displacement-consistent variant is continuous at the onset and at re-touch; it fails at a
+// fold where dh/da = 0, so just before failure |dN/dh| exceeds the published stiffness 2 E a0
+// (within ~N'(x_fail)^2 / (2 |h_u''| (2 E a0)^2) of the fold: 2e-11 m for the Fig. 3 contact).
+// The critical time step is not at risk there: the contact detaches at the fold.
 
 #include <algorithm>
 #include <cmath>
@@ -37,6 +48,13 @@ struct ElasticPlasticHistory {
     T detach_radius_ratio{};  // x at which the current branch detaches (Eq. 13 or its variant)
     T touch_indentation{};    // overlap above which a detached pair is in contact again
     NormalState state = NormalState::separated;
+
+    // Scalars only: the same for either particle order (ContactStore re-indexing).
+    static constexpr bool swap_symmetric = true;
+    // A contact store must never drop this history while the surfaces touch. A detached pair that
+    // moves out of the neighbour list's reach forgets its plastic past and would re-touch as a
+    // fresh contact; its flattening is then lost (documented limitation).
+    [[nodiscard]] bool active() const noexcept { return in_contact(state); }
 };
 
 template <Real T, AdhesionModel Adhesion = AdhesionModel::paper>
@@ -86,7 +104,7 @@ private:
     static constexpr bool adhesive = Adhesion != AdhesionModel::none;
 
     NormalResponse<T> never_plastic(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
-        if (!(h > T(0))) {
+        if (h <= T(0)) {  // a NaN overlap falls through and poisons the force: the engine's check sees it
             history.state = NormalState::separated;
             return {T(0), T(0), NormalState::separated};
         }
@@ -124,13 +142,14 @@ private:
             const T c = u.adhesion_parameter();
             history.adhesion_parameter = c;
             if constexpr (Adhesion == AdhesionModel::paper) {
-                history.detach_radius_ratio = c > T(0) ? snap_radius_ratio(c) : T(0);
+                // c comes from validated pair properties: the unchecked root (NaN would propagate).
+                history.detach_radius_ratio = detail::cube_ratio_root(T(9) / T(4) * (std::numbers::pi_v<T> - T(2)) * c);
                 // Eq. 9-10 leave no gap at the snap: the detached surfaces are taken to touch again
                 // at the overlap where they snapped (above the residual overlap).
                 history.touch_indentation =
                     std::max(residual, h0 - u.recovered_indentation(history.detach_radius_ratio));
             } else {
-                history.detach_radius_ratio = c > T(0) ? consistent_failure_radius_ratio(c) : T(0);
+                history.detach_radius_ratio = detail::cube_ratio_root((std::numbers::pi_v<T> - T(2)) / T(4) * c);
                 // The adhesive punch displacement opens a real gap at failure: the surfaces meet
                 // again at the residual overlap, with zero force.
                 history.touch_indentation =
@@ -155,11 +174,13 @@ private:
             const T x_fail = history.detach_radius_ratio;
             if (recovered >= u.consistent_recovered_indentation(x_fail)) return detach(history);
             const T x = consistent_radius_ratio(u, recovered, x_fail);
-            return {u.load(x), x * a0, NormalState::unloading};
+            // sqrt(1 - x^2) from the elastic part of the recovery, exact at the band's edge.
+            const T s = std::clamp((recovered - u.punch_displacement(x)) / u.full_recovery(), T(0), T(1));
+            return {u.load_without_adhesion(x, s) + u.adhesion_load(x), x * a0, NormalState::unloading};
         } else {
-            const T x = u.radius_ratio(recovered);  // inverse of Eq. 10
-            if (x <= history.detach_radius_ratio) return detach(history);
-            return {u.load(x), x * a0, NormalState::unloading};  // Eq. 11
+            const auto point = u.load_at_recovery(recovered);  // inverse of Eq. 10, then Eq. 11
+            if (point.radius_ratio <= history.detach_radius_ratio) return detach(history);
+            return {point.load_without_adhesion + point.adhesion_load, point.radius_ratio * a0, NormalState::unloading};
         }
     }
 
@@ -171,9 +192,9 @@ private:
         // until h exceeds h0 and it turns plastic again. In the paper's law the force steps from 0 to
         // N_u(x_snap) without adhesion at re-touch; the law stays conservative (a function of h).
         const ElasticUnloading<T> u = unloading_of(pair, history, false);
-        const T x = u.radius_ratio(history.max_indentation - h);
+        const auto point = u.load_at_recovery(history.max_indentation - h);
         history.state = NormalState::reformed;
-        return {u.load_without_adhesion(x), x * u.plastic_contact_radius(), NormalState::reformed};
+        return {point.load_without_adhesion, point.radius_ratio * u.plastic_contact_radius(), NormalState::reformed};
     }
 
     static NormalResponse<T> detach(history_type& history) noexcept {

@@ -18,18 +18,19 @@ public:
     using history_type = NoHistory;
 
     // N_H = (4/3) E_pq sqrt(r_pq) h^(3/2)
+    // A NaN overlap gives a NaN force (never a plausible 0).
     [[nodiscard]] static T force(T h, const PairProperties<T>& pair) noexcept {
-        if (!(h > T(0))) return T(0);
+        if (h <= T(0)) return T(0);
         return T(4) / T(3) * pair.effective_modulus * std::sqrt(pair.effective_radius) * h * std::sqrt(h);
     }
 
     // a^2 = r_pq h
     [[nodiscard]] static T contact_radius(T h, const PairProperties<T>& pair) noexcept {
-        return h > T(0) ? std::sqrt(pair.effective_radius * h) : T(0);
+        return h <= T(0) ? T(0) : std::sqrt(pair.effective_radius * h);
     }
 
     [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type&) const noexcept {
-        if (!(h > T(0))) return {T(0), T(0), NormalState::separated};
+        if (h <= T(0)) return {T(0), T(0), NormalState::separated};
         return {force(h, pair), contact_radius(h, pair), NormalState::elastic};
     }
 

@@ -40,6 +40,9 @@ template <Real T>
 [[nodiscard]] std::vector<T> piecewise_linear_path(std::span<const T> waypoints, int points_per_segment) {
     if (waypoints.size() < 2) throw invalid_parameter("powdem: waypoints needs at least 2 points (got " + std::to_string(waypoints.size()) + ")");
     if (points_per_segment < 1) throw invalid_parameter("powdem: points_per_segment = " + std::to_string(points_per_segment) + " is outside the allowed range [1, +inf)");
+    for (const T w : waypoints) {
+        if (!std::isfinite(w)) throw invalid_parameter("powdem: waypoint = " + detail::format_value(w) + " is outside the allowed range (-inf, +inf)");
+    }
     std::vector<T> path{waypoints.front()};
     for (std::size_t s = 0; s + 1 < waypoints.size(); ++s) {
         for (int i = 1; i <= points_per_segment; ++i) {
@@ -79,6 +82,8 @@ template <Real T>
 [[nodiscard]] std::vector<Discontinuity<T>> force_discontinuities(
     std::span<const LawSample<T>> samples, T relative_tolerance, T absolute_tolerance,
     const std::function<bool(NormalState, NormalState)>& allowed = {}) {
+    require_non_negative("relative_tolerance", relative_tolerance);  // NaN would let every jump pass
+    require_non_negative("absolute_tolerance", absolute_tolerance);
     std::vector<Discontinuity<T>> out;
     for (std::size_t i = 1; i < samples.size(); ++i) {
         const auto& p = samples[i - 1];

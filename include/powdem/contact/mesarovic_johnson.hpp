@@ -5,6 +5,7 @@
 // x = a / a0 is the current contact radius over the radius at the end of loading. The functions
 // of x and c alone are free functions; ElasticUnloading carries the dimensions of one contact.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -27,9 +28,11 @@ inline constexpr T pi_v = std::numbers::pi_v<T>;
 
 // The root in (0, 1) of x^3 / (1 - x^2) = k, k > 0, written x^3 + k x^2 - k = 0 so that nothing
 // cancels: F(0) = -k < 0 < F(1) = 1 brackets it for every k.
+// k = 0 gives 0; a NaN or negative k gives NaN (propagated, never a plausible number).
 template <Real T>
 T cube_ratio_root(T k) {
-    if (!(k > T(0))) return T(0);
+    if (k == T(0)) return T(0);
+    if (!(k > T(0)) || !std::isfinite(k)) return std::numeric_limits<T>::quiet_NaN();
     auto f = [k](T x) { return x * x * (x + k) - k; };
     std::uintmax_t iterations = 200;
     const auto tolerance = boost::math::tools::eps_tolerance<T>(std::numeric_limits<T>::digits - 2);
@@ -57,8 +60,10 @@ template <Real T>
 }
 
 // Eq. 13, exact: the snap radius ratio, root of x^3 / (1 - x^2) = (9/4)(pi - 2) c (toms748).
+// Throws invalid_parameter for c outside [0, +inf).
 template <Real T>
 [[nodiscard]] T snap_radius_ratio(T c) {
+    require_non_negative("adhesion_parameter", c);
     return detail::cube_ratio_root(T(9) / T(4) * (detail::pi_v<T> - T(2)) * c);
 }
 
@@ -79,6 +84,7 @@ template <Real T>
 // x^3 / (1 - x^2) = (pi - 2) c / 4.
 template <Real T>
 [[nodiscard]] T consistent_failure_radius_ratio(T c) {
+    require_non_negative("adhesion_parameter", c);
     return detail::cube_ratio_root((detail::pi_v<T> - T(2)) / T(4) * c);
 }
 
@@ -88,7 +94,8 @@ template <Real T>
 // 0.540 (the contact is tensile already at a = a0): returns nullopt.
 template <Real T>
 [[nodiscard]] std::optional<T> zero_load_radius_ratio(T c) {
-    if (!(c > T(0))) return T(0);
+    require_non_negative("adhesion_parameter", c);
+    if (c == T(0)) return T(0);
     const T s = std::sqrt(T(2) * c * (T(2) * detail::pi_v<T> - T(4)));
     // g(x) = f(x) / x^(3/2) - s rises from -s at 0 to pi/2 - s at 1; f/x^(3/2) = x^(3/2) f/x^3
     // evaluated through the series so that small roots (small c) keep full precision.
@@ -138,11 +145,13 @@ public:
         return full_recovery() * std::sqrt((T(1) - x) * (T(1) + x));
     }
 
-    // Inverse of Eq. 10: x = sqrt(1 - s^2), s = h_u / h_u(0), clamped to [0, 1]. The factored form
-    // (1 - s)(1 + s) keeps precision near x = 1 (small s), where 1 - s^2 would round to 1.
+    // Inverse of Eq. 10: x = sqrt(1 - s^2), s = h_u / h_u(0), clamped to [0, 1]; NaN propagates.
+    // The factored form (1 - s)(1 + s) avoids rounding s^2 near x = 0 (s -> 1); there the problem
+    // itself loses (s/x)^2 of relative precision.
     [[nodiscard]] T radius_ratio(T recovered) const noexcept {
         const T s = recovered / full_recovery();
-        if (!(s > T(0))) return T(1);
+        if (std::isnan(s)) return s;
+        if (s <= T(0)) return T(1);
         if (s >= T(1)) return T(0);
         return std::sqrt((T(1) - s) * (T(1) + s));
     }
@@ -160,6 +169,25 @@ public:
 
     // Eq. 11
     [[nodiscard]] T load(T x) const noexcept { return load_without_adhesion(x) + adhesion_load(x); }
+
+    // Eq. 11 at the recovered indentation h_u itself: s = sqrt(1 - x^2) = h_u / h_u(0) is exact
+    // there, so near x = 1 (just below h0) the load keeps the precision of the overlap instead of
+    // losing ~sqrt(eps) through the rounded x. Returns {x, N without adhesion, adhesion term}.
+    struct LoadAtRecovery {
+        T radius_ratio;
+        T load_without_adhesion;
+        T adhesion_load;
+    };
+    [[nodiscard]] LoadAtRecovery load_at_recovery(T recovered) const noexcept {
+        const T x = radius_ratio(recovered);
+        const T s = std::clamp(recovered / full_recovery(), T(0), T(1));
+        return {x, T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x, s), adhesion_load(x)};
+    }
+
+    // The same given x and its complement s = sqrt(1 - x^2) computed elsewhere.
+    [[nodiscard]] T load_without_adhesion(T x, T s) const noexcept {
+        return T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x, s);
+    }
 
     // Eq. 13 (exact root) and the pull-off load N_u(x_snap).
     [[nodiscard]] T snap_radius_ratio() const { return powdem::snap_radius_ratio(adhesion_parameter()); }

@@ -24,7 +24,9 @@ template <Real T>
 class SpeciesTable {
 public:
     explicit SpeciesTable(std::vector<Material<T>> materials) : materials_(std::move(materials)) {
-        if (materials_.empty()) throw invalid_parameter("powdem: SpeciesTable needs at least one material (got 0)");
+        if (materials_.empty()) {
+            throw invalid_parameter("powdem: number of materials = 0 is outside the allowed range [1, +inf)");
+        }
         for (const auto& m : materials_) validate(m);
         const std::size_t n = materials_.size();
         pairs_.resize(n * n);
@@ -41,7 +43,10 @@ public:
     }
 
     [[nodiscard]] std::size_t size() const noexcept { return materials_.size(); }
-    [[nodiscard]] const Material<T>& material(std::size_t species) const { return materials_.at(species); }
+    [[nodiscard]] const Material<T>& material(std::size_t species) const {
+        require_species(species);
+        return materials_[species];
+    }
 
     // Overrides w for the unordered pair (p, q). Hard-hard pairs must stay cohesionless.
     void set_work_of_adhesion(std::size_t p, std::size_t q, T w) {

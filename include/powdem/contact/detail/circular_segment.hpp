@@ -46,4 +46,12 @@ T circular_segment(T x) {
     return std::asin(x) - x * std::sqrt((T(1) - x) * (T(1) + x));
 }
 
+// The same f(x) when s = sqrt(1 - x^2) is known more precisely than x (near x = 1, where
+// x = sqrt(1 - s^2) rounds away the small s): asin(x) = acos(s) and x sqrt(1 - x^2) = x s.
+template <Real T>
+T circular_segment(T x, T s) {
+    if (x < circular_segment_series_limit<T>) return x * x * x * circular_segment_over_cube(x);
+    return std::acos(s) - x * s;
+}
+
 }  // namespace powdem::detail
