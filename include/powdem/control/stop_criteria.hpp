@@ -1,0 +1,65 @@
+#pragma once
+// Stop criteria of the loading paths (model.md section 8): callables `bool (const Sim&)`,
+// evaluated after every step. Stateful ones track an extremum.
+
+#include <cmath>
+#include <limits>
+
+#include "powdem/core/error.hpp"
+#include "powdem/core/types.hpp"
+
+namespace powdem {
+
+// Compaction reaches the target relative density.
+template <Real T>
+struct ReachRelativeDensity {
+    T target;
+    explicit ReachRelativeDensity(T d) : target(require_in_range("relative_density", d, T(0), Bound::open, T(1), Bound::open)) {}
+    template <class Sim>
+    bool operator()(const Sim& sim) const { return sim.relative_density() >= target; }
+};
+
+// Unloading ends at zero mean pressure (or the chosen component, 0..2; -1 the mean).
+template <Real T>
+struct ReachZeroStress {
+    int component = -1;
+    template <class Sim>
+    bool operator()(const Sim& sim) const {
+        const T s = component < 0 ? sim.mean_pressure() : sim.stress()(component, component);
+        return s <= T(0);
+    }
+};
+
+// Tension: the mean pressure passes through its (most negative) extremum, the tensile failure
+// pressure pf. Stops once the pressure has recovered to recovered_fraction x the extremum after it
+// (the contacts have collapsed and the packing no longer carries tension).
+template <Real T>
+struct PassPressureMinimum {
+    T recovered_fraction = T(0.5);
+    T minimum = T(0);
+    std::uint64_t minimum_step = 0;
+    template <class Sim>
+    bool operator()(const Sim& sim) {
+        const T p = sim.mean_pressure();
+        if (p < minimum) {
+            minimum = p;
+            minimum_step = sim.step_count();
+        }
+        return minimum < T(0) && p > recovered_fraction * minimum;
+    }
+    [[nodiscard]] T failure_pressure() const noexcept { return -minimum; }
+};
+
+// Loss of contacts: coordination below fraction x its reference value.
+template <Real T>
+struct LoseContacts {
+    T reference_coordination;
+    T fraction;
+    LoseContacts(T reference, T f)
+        : reference_coordination(require_positive("reference_coordination", reference)),
+          fraction(require_in_range("fraction", f, T(0), Bound::open, T(1), Bound::open)) {}
+    template <class Sim>
+    bool operator()(const Sim& sim) const { return sim.coordination() < fraction * reference_coordination; }
+};
+
+}  // namespace powdem

@@ -1,0 +1,79 @@
+#pragma once
+// The particle store: structure of arrays, one entry per sphere.
+
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "powdem/core/error.hpp"
+#include "powdem/core/types.hpp"
+
+namespace powdem {
+
+// Velocities are fluctuations about the affine field of the deforming cell: the velocity of
+// particle i in the laboratory is velocity[i] + L position[i]. Masses include the mass scaling.
+template <Real T>
+struct Particles {
+    std::vector<Vector3<T>> position;
+    std::vector<Vector3<T>> velocity;
+    std::vector<Vector3<T>> force;
+    std::vector<T> radius;
+    std::vector<T> mass;
+    std::vector<std::uint32_t> species;
+    // Rotational state, sized only when a simulation integrates rotations (empty otherwise, so a
+    // scene without rotation stores nothing for it).
+    std::vector<Vector3<T>> angular_velocity;
+    std::vector<Vector3<T>> torque;
+
+    [[nodiscard]] std::size_t size() const noexcept { return position.size(); }
+
+    void reserve(std::size_t n) {
+        position.reserve(n);
+        velocity.reserve(n);
+        force.reserve(n);
+        radius.reserve(n);
+        mass.reserve(n);
+        species.reserve(n);
+    }
+
+    // Adds a sphere at rest. Radius and mass are validated here, once, not in force loops.
+    void add(const Vector3<T>& x, T r, T m, std::uint32_t s) {
+        if (!x.allFinite()) throw invalid_parameter("powdem: position of particle " + std::to_string(size()) + " is not finite");
+        position.push_back(x);
+        velocity.push_back(Vector3<T>::Zero());
+        force.push_back(Vector3<T>::Zero());
+        radius.push_back(require_positive("radius", r));
+        mass.push_back(require_positive("mass", m));
+        species.push_back(s);
+    }
+
+    [[nodiscard]] T solid_volume() const noexcept {
+        T v = T(0);
+        for (const T r : radius) v += r * r * r;
+        return T(4) / T(3) * std::numbers::pi_v<T> * v;
+    }
+
+    void enable_rotations() {
+        angular_velocity.assign(size(), Vector3<T>::Zero());
+        torque.assign(size(), Vector3<T>::Zero());
+    }
+    [[nodiscard]] bool has_rotations() const noexcept { return !angular_velocity.empty(); }
+
+    // Solid sphere: I = (2/5) m r^2 (with the scaled mass).
+    [[nodiscard]] T moment_of_inertia(std::size_t i) const noexcept { return T(0.4) * mass[i] * radius[i] * radius[i]; }
+
+    // (1/2) sum m |v|^2 of the fluctuating velocities (+ (1/2) I |w|^2 with rotations), scaled masses.
+    [[nodiscard]] T kinetic_energy() const noexcept {
+        T e = T(0);
+        for (std::size_t i = 0; i < size(); ++i) e += mass[i] * velocity[i].squaredNorm();
+        for (std::size_t i = 0; i < angular_velocity.size(); ++i) {
+            e += moment_of_inertia(i) * angular_velocity[i].squaredNorm();
+        }
+        return e / T(2);
+    }
+};
+
+}  // namespace powdem

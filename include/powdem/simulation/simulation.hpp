@@ -1,0 +1,491 @@
+#pragma once
+// The ready-made assembly of powdem's policies (architecture.md "One time step, as data flows"):
+// particles in a deforming periodic cell, a Verlet half list with contact histories kept beside
+// it, any ContactModel, explicit velocity Verlet with mass upscaling and a damping policy, the
+// Love-Weber stress, and the failure checks. Loading paths drive it from outside (control/).
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>  // cross products of the optional rotations
+
+#include "powdem/cell/affine_deformation.hpp"
+#include "powdem/cell/periodic_cell.hpp"
+#include "powdem/contact/contact_model.hpp"
+#include "powdem/contact/normal_response.hpp"
+#include "powdem/contact/species_table.hpp"
+#include "powdem/core/error.hpp"
+#include "powdem/core/types.hpp"
+#include "powdem/integrate/critical_time_step.hpp"
+#include "powdem/integrate/damping.hpp"
+#include "powdem/integrate/particles.hpp"
+#include "powdem/neighbour/contact_store.hpp"
+#include "powdem/neighbour/for_each_pair.hpp"
+#include "powdem/neighbour/verlet_list.hpp"
+#include "powdem/simulation/simulation_failure.hpp"
+#include "powdem/stress/love_weber.hpp"
+
+namespace powdem {
+
+// What a simulation needs of a contact model (ContactModel models it).
+template <class M>
+concept SimulationContactModel = requires(const M& m, const ContactKinematics<typename M::scalar_type>& k,
+                                          const PairProperties<typename M::scalar_type>& pair,
+                                          typename M::history_type& h, typename M::scalar_type overlap) {
+    { m.evaluate(k, pair, h) } -> std::same_as<ContactForce<typename M::scalar_type>>;
+    { m.stiffness(overlap, pair, h) } -> std::convertible_to<typename M::scalar_type>;
+    { m.interaction_range(pair) } -> std::convertible_to<typename M::scalar_type>;
+    { M::has_tangential } -> std::convertible_to<bool>;
+};
+
+template <Real T>
+struct SimulationSettings {
+    T time_step = T(0);             // s; 0: adaptive, time_step_safety x the critical step
+    T time_step_safety = T(0.2);    // fraction of the critical step, (0, 1]
+    T mass_scaling = T(1);          // uniform factor on every mass, >= 1
+    T skin_ratio = T(0.2);          // Verlet skin over the mean radius (0.2 R = 0.1 d, as the peers)
+    T max_overlap_ratio = T(0.5);   // h / min(r_p, r_q) above which the run stops
+    T energy_blow_up_factor = T(2); // kinetic energy above this x (work in + initial) stops the run
+    std::size_t time_step_update_every = 50;  // steps between critical-step estimates
+    DeformationScheme deformation = DeformationScheme::exponential;
+};
+
+// One contact as the statistics see it (for_each_contact).
+template <class Model>
+struct ContactView {
+    using T = typename Model::scalar_type;
+    std::size_t first, second;
+    const PairProperties<T>& pair;
+    const typename Model::history_type& history;
+    ContactForce<T> force;      // re-evaluated on a copy of the history: the state is not advanced
+    Vector3<T> branch;          // minimum image, first to second
+    T overlap;
+};
+
+// Rotations: off by default (the paper omits them, model.md section 4). With Rotations = true
+// each sphere carries an angular velocity, tangential forces exert torques about its centre, and
+// the contact-point velocity includes w x r; with false none of it is stored or computed.
+template <SimulationContactModel Model, class Damping = LocalDamping<typename Model::scalar_type>,
+          bool Rotations = false>
+class Simulation {
+public:
+    static constexpr bool rotations = Rotations;
+    using scalar_type = typename Model::scalar_type;
+    using T = scalar_type;
+    using history_type = typename Model::history_type;
+
+    // masses are computed from the species densities and multiplied by settings.mass_scaling.
+    Simulation(Model model, SpeciesTable<T> species, PeriodicCell<T> cell, std::span<const Vector3<T>> positions,
+               std::span<const T> radii, std::span<const std::uint32_t> species_of, Damping damping,
+               SimulationSettings<T> settings = {})
+        : model_(std::move(model)), species_(std::move(species)), cell_(std::move(cell)),
+          damping_(std::move(damping)), settings_(validated(settings)),
+          list_(settings_.skin_ratio * mean_of(radii), max_interaction_range()) {
+        if (positions.size() != radii.size() || positions.size() != species_of.size()) {
+            throw invalid_parameter("powdem: positions, radii and species must have the same size (got " +
+                                    std::to_string(positions.size()) + ", " + std::to_string(radii.size()) + ", " +
+                                    std::to_string(species_of.size()) + ")");
+        }
+        particles_.reserve(positions.size());
+        for (std::size_t i = 0; i < positions.size(); ++i) {
+            if (species_of[i] >= species_.size()) {
+                throw invalid_parameter("powdem: species of particle " + std::to_string(i) + " = " +
+                                        std::to_string(species_of[i]) + " is outside the allowed range [0, " +
+                                        std::to_string(species_.size() - 1) + "]");
+            }
+            const T r = require_positive("radius", radii[i]);
+            const T m = species_.material(species_of[i]).mass_density * T(4) / T(3) * std::numbers::pi_v<T> * r * r * r;
+            particles_.add(cell_.wrap(positions[i]), r, m * settings_.mass_scaling, species_of[i]);
+        }
+        if constexpr (Rotations) particles_.enable_rotations();
+        cell_.require_cutoff(T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() + max_interaction_range(),
+                             "largest interaction distance");
+        time_step_ = settings_.time_step;
+        update_neighbours(true);
+        compute_forces();
+        update_time_step();
+    }
+
+    // ---- state -------------------------------------------------------------------------------
+    [[nodiscard]] const Particles<T>& particles() const noexcept { return particles_; }
+    [[nodiscard]] const PeriodicCell<T>& cell() const noexcept { return cell_; }
+    [[nodiscard]] const Model& model() const noexcept { return model_; }
+    [[nodiscard]] const SpeciesTable<T>& species() const noexcept { return species_; }
+    [[nodiscard]] const SimulationSettings<T>& settings() const noexcept { return settings_; }
+    [[nodiscard]] const VerletList<T>& neighbours() const noexcept { return list_; }
+    [[nodiscard]] const ContactStore<history_type>& contacts() const noexcept { return store_; }
+    [[nodiscard]] std::uint64_t step_count() const noexcept { return step_; }
+    [[nodiscard]] T time() const noexcept { return time_; }
+    [[nodiscard]] T time_step() const noexcept { return time_step_; }
+    [[nodiscard]] T critical_time_step() const noexcept { return critical_time_step_; }
+    [[nodiscard]] const Matrix3<T>& velocity_gradient() const noexcept { return velocity_gradient_; }
+    [[nodiscard]] T external_work() const noexcept { return external_work_; }
+
+    // The imposed velocity gradient L of the cell (held until changed).
+    void set_velocity_gradient(const Matrix3<T>& l) {
+        if (!l.allFinite()) throw invalid_parameter("powdem: velocity_gradient has a non-finite entry");
+        velocity_gradient_ = l;
+    }
+
+    // Sets the fluctuating velocity of particle i (about the affine field), e.g. to start a gas.
+    void set_velocity(std::size_t i, const Vector3<T>& v) {
+        if (i >= particles_.size()) {
+            throw invalid_parameter("powdem: particle = " + std::to_string(i) + " is outside the allowed range [0, " +
+                                    std::to_string(particles_.size() - 1) + "]");
+        }
+        if (!v.allFinite()) throw invalid_parameter("powdem: velocity of particle " + std::to_string(i) + " is not finite");
+        particles_.velocity[i] = v;
+        if (step_ == 0) update_time_step();  // re-evaluates the starting energy
+    }
+
+    // ---- observables -------------------------------------------------------------------------
+    // Eq. 15 with the forces of the last step; compression positive.
+    [[nodiscard]] Matrix3<T> stress() const { return stress_.tensor(cell_.volume()); }
+    [[nodiscard]] T mean_pressure() const { return stress().trace() / T(3); }
+    [[nodiscard]] T relative_density() const noexcept { return particles_.solid_volume() / cell_.volume(); }
+    [[nodiscard]] std::size_t contacts_in_touch() const noexcept { return touching_; }
+    // Z = 2 contacts / particles.
+    [[nodiscard]] T coordination() const noexcept { return T(2) * T(touching_) / T(particles_.size()); }
+    [[nodiscard]] T kinetic_energy() const noexcept { return particles_.kinetic_energy(); }
+
+    // Calls visit(ContactView) for every listed pair whose surfaces are in touch.
+    template <class Visitor>
+    void for_each_contact(Visitor&& visit) const {
+        for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
+            const Geometry g = geometry(i, j);
+            const PairProperties<T> pair = pair_of(i, j);
+            auto copy = store_[p];
+            ContactKinematics<T> k{g.overlap, g.normal, Vector3<T>::Zero()};
+            const ContactForce<T> f = model_.evaluate(k, pair, copy);
+            if (!in_contact(f.normal.state)) return;
+            visit(ContactView<Model>{i, j, pair, store_[p], f, g.branch, g.overlap});
+        });
+    }
+
+    // Calls visit(i, j, pair, history) for every listed pair, touching or not.
+    template <class Visitor>
+    void for_each_listed_pair(Visitor&& visit) const {
+        for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
+            visit(i, j, pair_of(i, j), store_[p]);
+        });
+    }
+
+    // ---- time stepping -----------------------------------------------------------------------
+    // One velocity Verlet step with the affine deformation of the cell. Throws SimulationFailure.
+    void step() {
+        const T dt = time_step_;
+        half_kick(dt);
+        for (std::size_t i = 0; i < particles_.size(); ++i) particles_.position[i] += dt * particles_.velocity[i];
+        const Matrix3<T> increment = displacement_gradient_increment(velocity_gradient_, dt, settings_.deformation);
+        // Stress power -V sigma:L, compression positive, with the stress of the last forces.
+        external_work_ -= (stress_.virial().cwiseProduct(velocity_gradient_)).sum() * dt;
+        if (cell_.apply_displacement_gradient(increment) != CellStatus::ok) {
+            fail(FailureCause::cell_failure, SimulationFailure::nowhere, SimulationFailure::nowhere,
+                 "the velocity gradient would invert the cell or make it non-finite");
+        }
+        apply_affine_motion<T>(increment, particles_.position);
+        update_neighbours(false);
+        compute_forces();
+        half_kick(dt);
+        ++step_;
+        time_ += dt;
+        check_state();
+        if (step_ % settings_.time_step_update_every == 0) update_time_step();
+    }
+
+    // Runs n steps.
+    void advance(std::uint64_t n) {
+        for (std::uint64_t s = 0; s < n; ++s) step();
+    }
+
+    // ---- restart support ---------------------------------------------------------------------
+    // Everything that defines the state, for io/checkpoint.hpp.
+    struct State {
+        Particles<T> particles;
+        Matrix3<T> cell_matrix;
+        Matrix3<T> velocity_gradient;
+        std::uint64_t step;
+        T time, time_step, external_work, initial_kinetic_energy;
+        std::vector<IndexPair> pairs;
+        std::vector<history_type> histories;
+    };
+
+    // The state, after a forced neighbour rebuild so that a resumed run (which rebuilds on
+    // restore) continues exactly as this one does.
+    [[nodiscard]] State capture_state() {
+        update_neighbours(true);
+        State s{particles_, cell_.matrix(), velocity_gradient_, step_, time_, time_step_, external_work_,
+                initial_kinetic_energy_, collect_pairs(list_), {}};
+        s.histories.reserve(s.pairs.size());
+        for (std::size_t p = 0; p < s.pairs.size(); ++p) s.histories.push_back(store_[p]);
+        return s;
+    }
+
+    void restore_state(const State& s) {
+        if (s.particles.size() != particles_.size()) {
+            throw invalid_parameter("powdem: checkpoint holds " + std::to_string(s.particles.size()) +
+                                    " particles, the simulation " + std::to_string(particles_.size()));
+        }
+        particles_ = s.particles;
+        if (cell_.set_matrix(s.cell_matrix) != CellStatus::ok) throw invalid_parameter("powdem: checkpoint cell matrix is invalid");
+        velocity_gradient_ = s.velocity_gradient;
+        step_ = s.step;
+        time_ = s.time;
+        time_step_ = s.time_step;
+        external_work_ = s.external_work;
+        initial_kinetic_energy_ = s.initial_kinetic_energy;
+        update_neighbours(true);
+        // The rebuilt list holds the same pairs in the same order as the one captured.
+        const std::vector<IndexPair> pairs = collect_pairs(list_);
+        if (pairs.size() != s.pairs.size() || !std::equal(pairs.begin(), pairs.end(), s.pairs.begin())) {
+            throw invalid_parameter("powdem: checkpoint contact list does not match the restored positions");
+        }
+        for (std::size_t p = 0; p < pairs.size(); ++p) store_[p] = s.histories[p];
+        compute_forces();
+    }
+
+private:
+    struct Geometry {
+        Vector3<T> branch;
+        Vector3<T> normal;
+        T distance;
+        T overlap;
+    };
+
+    static const SimulationSettings<T>& validated(const SimulationSettings<T>& s) {
+        require_non_negative("time_step", s.time_step);
+        require_in_range("time_step_safety", s.time_step_safety, T(0), Bound::open, T(1), Bound::closed);
+        require_in_range("mass_scaling", s.mass_scaling, T(1), Bound::closed, std::numeric_limits<T>::infinity(), Bound::open);
+        require_non_negative("skin_ratio", s.skin_ratio);
+        require_positive("max_overlap_ratio", s.max_overlap_ratio);
+        require_in_range("energy_blow_up_factor", s.energy_blow_up_factor, T(1), Bound::open, std::numeric_limits<T>::infinity(), Bound::closed);
+        if (s.time_step_update_every == 0) throw invalid_parameter("powdem: time_step_update_every = 0 is outside the allowed range [1, +inf)");
+        return s;
+    }
+
+    static T mean_of(std::span<const T> v) {
+        if (v.empty()) throw invalid_parameter("powdem: a simulation needs at least one particle (got 0)");
+        T s = T(0);
+        for (const T x : v) s += x;
+        return s / T(v.size());
+    }
+
+    T max_interaction_range() const {
+        T range = T(0);
+        for (std::size_t p = 0; p < species_.size(); ++p)
+            for (std::size_t q = 0; q < species_.size(); ++q)
+                range = std::max(range, model_.interaction_range(species_.pair(p, q, T(1), T(1))));
+        return range;
+    }
+
+    PairProperties<T> pair_of(std::size_t i, std::size_t j) const noexcept {
+        return species_.pair(particles_.species[i], particles_.species[j], particles_.radius[i], particles_.radius[j]);
+    }
+
+    Geometry geometry(std::size_t i, std::size_t j) const noexcept {
+        Geometry g;
+        g.branch = cell_.rounded_image(particles_.position[j] - particles_.position[i]);
+        g.distance = g.branch.norm();
+        g.normal = g.distance > T(0) ? Vector3<T>(g.branch / g.distance) : Vector3<T>(Vector3<T>::UnitX());
+        g.overlap = particles_.radius[i] + particles_.radius[j] - g.distance;
+        return g;
+    }
+
+    void half_kick(T dt) noexcept {
+        const T half = dt / T(2);
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            particles_.velocity[i] += half / particles_.mass[i] *
+                                      damping_(particles_.force[i], particles_.velocity[i], particles_.mass[i]);
+        }
+        if constexpr (Rotations) {
+            for (std::size_t i = 0; i < particles_.size(); ++i) {
+                const T inertia = particles_.moment_of_inertia(i);
+                particles_.angular_velocity[i] +=
+                    half / inertia * damping_(particles_.torque[i], particles_.angular_velocity[i], inertia);
+            }
+        }
+    }
+
+    void update_neighbours(bool force_rebuild) {
+        const NeighbourUpdate u = force_rebuild ? list_.build(cell_, particles_.position, particles_.radius)
+                                                : list_.update(cell_, particles_.position, particles_.radius);
+        if (u.status != NeighbourStatus::ok) {
+            fail(FailureCause::neighbour_failure, u.particle, SimulationFailure::nowhere, std::string(to_string(u.status)));
+        }
+        if (!u.rebuilt) return;
+        const ContactSyncReport report = store_.sync(list_);
+        if (report.status != ContactSyncStatus::ok) {
+            fail(FailureCause::contact_history_lost, SimulationFailure::nowhere, SimulationFailure::nowhere,
+                 std::string(to_string(report.status)));
+        }
+        if (report.dropped_active > 0) {
+            fail(FailureCause::contact_history_lost, SimulationFailure::nowhere, SimulationFailure::nowhere,
+                 std::to_string(report.dropped_active) +
+                     " touching contacts left the neighbour list: the law's interaction range is too short");
+        }
+    }
+
+    void compute_forces() {
+        for (auto& f : particles_.force) f.setZero();
+        if constexpr (Rotations) {
+            for (auto& t : particles_.torque) t.setZero();
+        }
+        stress_.clear();
+        touching_ = 0;
+        const T range = list_.interaction_range();
+        const T dt = time_step_;
+        std::size_t bad_i = SimulationFailure::nowhere, bad_j = SimulationFailure::nowhere;
+        T worst_ratio = T(0);
+        for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
+            const Geometry g = geometry(i, j);
+            history_type& history = store_[p];
+            if (g.overlap <= -range && !history_is_active(history)) return;
+            ContactKinematics<T> k{g.overlap, g.normal, Vector3<T>::Zero()};
+            if constexpr (Model::has_tangential) {
+                // Relative velocity of the first particle's contact point: fluctuations plus the
+                // affine field across the branch (the image of j moves with L (x_i + branch)).
+                Vector3<T> relative = particles_.velocity[i] - particles_.velocity[j] - velocity_gradient_ * g.branch;
+                if constexpr (Rotations) {
+                    // Contact point at the middle of the overlap: lever arms r - h/2 from each centre.
+                    const T arm_i = particles_.radius[i] - g.overlap / T(2);
+                    const T arm_j = particles_.radius[j] - g.overlap / T(2);
+                    relative += (arm_i * particles_.angular_velocity[i] + arm_j * particles_.angular_velocity[j]).cross(g.normal);
+                }
+                k.tangential_increment = relative * dt;
+            }
+            const ContactForce<T> f = model_.evaluate(k, pair_of(i, j), history);
+            if (!in_contact(f.normal.state)) return;
+            ++touching_;
+            const Vector3<T> on_first = f.on_first(g.normal);
+            particles_.force[i] += on_first;
+            particles_.force[j] -= on_first;
+            if constexpr (Rotations && Model::has_tangential) {
+                // Torques of the tangential force about each centre (the normal force passes through it).
+                const Vector3<T> moment = g.normal.cross(f.tangential);
+                particles_.torque[i] += (particles_.radius[i] - g.overlap / T(2)) * moment;
+                particles_.torque[j] += (particles_.radius[j] - g.overlap / T(2)) * moment;
+            }
+            stress_.add(g.branch, -on_first);
+            const T ratio = g.overlap / std::min(particles_.radius[i], particles_.radius[j]);
+            if (ratio > worst_ratio) {
+                worst_ratio = ratio;
+                bad_i = i;
+                bad_j = j;
+            }
+        });
+        if (worst_ratio > settings_.max_overlap_ratio) {
+            fail(FailureCause::runaway_overlap, bad_i, bad_j,
+                 "h / min(r) = " + detail::format_value(worst_ratio) + " above max_overlap_ratio = " +
+                     detail::format_value(settings_.max_overlap_ratio));
+        }
+    }
+
+    void check_state() {
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            bool finite = particles_.position[i].allFinite() && particles_.velocity[i].allFinite() &&
+                          particles_.force[i].allFinite();
+            if constexpr (Rotations) finite = finite && particles_.angular_velocity[i].allFinite();
+            if (!finite) {
+                fail(FailureCause::non_finite_state, i, SimulationFailure::nowhere, "position, velocity or force is NaN or inf");
+            }
+        }
+        // A passive packing cannot hold more kinetic energy than the boundary put in.
+        const T kinetic = particles_.kinetic_energy();
+        const T budget = settings_.energy_blow_up_factor * (std::max(external_work_, T(0)) + initial_kinetic_energy_) +
+                         energy_floor_;
+        if (kinetic > budget) {
+            fail(FailureCause::energy_blow_up, SimulationFailure::nowhere, SimulationFailure::nowhere,
+                 "kinetic energy " + detail::format_value(kinetic) + " J above " +
+                     detail::format_value(settings_.energy_blow_up_factor) + " x the work done on the packing " +
+                     detail::format_value(external_work_) + " J");
+        }
+    }
+
+    // Gershgorin bound over the touching contacts (critical_time_step.hpp). Before any contact
+    // the cap is the step of the stiffest species pair at an overlap of 5 % of its radius.
+    void update_time_step() {
+        CriticalTimeStep<T> bound(particles_.mass);
+        for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
+            const Geometry g = geometry(i, j);
+            const history_type& history = store_[p];
+            if (g.overlap <= T(0) && !history_is_active(history)) return;
+            const T k = model_.stiffness(std::max(g.overlap, T(0)), pair_of(i, j), history);
+            if (k > T(0)) bound.add_contact(i, j, k);
+        });
+        critical_time_step_ = std::min(bound.value(), first_contact_time_step());
+        if (settings_.time_step == T(0)) {
+            time_step_ = settings_.time_step_safety * critical_time_step_;
+        } else if (time_step_ > critical_time_step_) {
+            fail(FailureCause::time_step_above_critical, SimulationFailure::nowhere, SimulationFailure::nowhere,
+                 "dt = " + detail::format_value(time_step_) + " s above the critical step " +
+                     detail::format_value(critical_time_step_) + " s of the current contacts");
+        }
+        if (step_ == 0) {
+            // The energy the packing starts with: kinetic plus the elastic energy already stored
+            // in overlapping contacts (estimated as N^2 / (2 k), 5/6 of Hertz's (2/5) N h).
+            T stored = T(0);
+            for_each_contact([&](const auto& c) {
+                const T k = model_.stiffness(c.overlap, c.pair, c.history);
+                if (k > T(0)) stored += c.force.normal.force * c.force.normal.force / (T(2) * k);
+            });
+            initial_kinetic_energy_ = particles_.kinetic_energy() + stored;
+            // Rounding floor for the blow-up check: the energy of every particle moving at 1e-6 of
+            // its radius per step (far below any physical motion, far above none).
+            T floor = T(0);
+            for (std::size_t i = 0; i < particles_.size(); ++i) {
+                const T v = T(1e-6) * particles_.radius[i] / time_step_;
+                floor += particles_.mass[i] * v * v / T(2);
+            }
+            energy_floor_ = floor;
+        }
+    }
+
+    T first_contact_time_step() const {
+        T best = std::numeric_limits<T>::infinity();
+        const auto [rmin, rmax] = std::minmax_element(particles_.radius.begin(), particles_.radius.end());
+        const T m = *std::min_element(particles_.mass.begin(), particles_.mass.end());
+        for (std::size_t p = 0; p < species_.size(); ++p) {
+            for (std::size_t q = 0; q < species_.size(); ++q) {
+                const PairProperties<T> pair = species_.pair(p, q, *rmax, *rmax);
+                history_type fresh{};
+                const T k = model_.stiffness(T(0.05) * *rmax, pair, fresh);
+                if (k > T(0)) best = std::min(best, two_body_critical_time_step(m, m, k) / T(2));
+            }
+        }
+        (void)rmin;
+        return best;
+    }
+
+    [[noreturn]] void fail(FailureCause cause, std::size_t i, std::size_t j, const std::string& detail) const {
+        throw SimulationFailure(cause, step_, i, j, detail);
+    }
+
+    Model model_;
+    SpeciesTable<T> species_;
+    PeriodicCell<T> cell_;
+    Damping damping_;
+    SimulationSettings<T> settings_;
+    Particles<T> particles_;
+    VerletList<T> list_;
+    ContactStore<history_type> store_;
+    LoveWeberStress<T> stress_;
+    Matrix3<T> velocity_gradient_ = Matrix3<T>::Zero();
+    std::uint64_t step_ = 0;
+    T time_ = T(0);
+    T time_step_ = T(0);
+    T critical_time_step_ = std::numeric_limits<T>::infinity();
+    T external_work_ = T(0);
+    T initial_kinetic_energy_ = T(0);  // kinetic + stored elastic energy at step 0 (energy budget)
+    T energy_floor_ = T(0);
+    std::size_t touching_ = 0;
+};
+
+}  // namespace powdem
