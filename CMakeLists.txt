@@ -1,0 +1,122 @@
+cmake_minimum_required(VERSION 3.25)
+
+# The version has one home, include/powdem/core/version.hpp, so that code and package agree.
+set(_powdem_version_header "${CMAKE_CURRENT_SOURCE_DIR}/include/powdem/core/version.hpp")
+file(STRINGS "${_powdem_version_header}" _powdem_version_lines
+     REGEX "^#define[ \t]+POWDEM_VERSION_(MAJOR|MINOR|PATCH)[ \t]+[0-9]+")
+foreach(_part IN ITEMS MAJOR MINOR PATCH)
+  set(_powdem_version_${_part} "")
+  foreach(_line IN LISTS _powdem_version_lines)
+    if(_line MATCHES "^#define[ \t]+POWDEM_VERSION_${_part}[ \t]+([0-9]+)")
+      set(_powdem_version_${_part} "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  if(_powdem_version_${_part} STREQUAL "")
+    message(FATAL_ERROR "powdem: no '#define POWDEM_VERSION_${_part} <n>' in ${_powdem_version_header}")
+  endif()
+endforeach()
+# Re-run the configure step when the version changes.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_powdem_version_header}")
+
+project(powdem
+  VERSION ${_powdem_version_MAJOR}.${_powdem_version_MINOR}.${_powdem_version_PATCH}
+  DESCRIPTION "Header-only contact mechanics and DEM of powder compacts"
+  LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# ---------------------------------------------------------------------------------------------
+# Options. Development parts are on for a top-level build and off under add_subdirectory.
+option(POWDEM_BUILD_TESTS "Build the powdem tests" ${PROJECT_IS_TOP_LEVEL})
+option(POWDEM_BUILD_EXAMPLES "Build the powdem examples" ${PROJECT_IS_TOP_LEVEL})
+option(POWDEM_BUILD_BENCHMARKS "Build the powdem benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(POWDEM_INSTALL "Generate powdem's install rules and package files" ${PROJECT_IS_TOP_LEVEL})
+option(POWDEM_SANITIZE "Build tests/examples/benchmarks with ASan+UBSan (never the installed target)" OFF)
+option(POWDEM_WERROR "Treat warnings as errors in powdem's own tests/examples/benchmarks" OFF)
+option(POWDEM_TEST_STANDALONE_EXAMPLES
+       "CTest also builds examples/ standalone against the installed package (label package)" ON)
+
+if(PROJECT_IS_TOP_LEVEL)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    # Numerical tests at -O0 are needlessly slow; pick an optimised default.
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+    message(STATUS "powdem: no CMAKE_BUILD_TYPE given, using Release")
+  endif()
+  if(NOT DEFINED CMAKE_CXX_EXTENSIONS)
+    set(CMAKE_CXX_EXTENSIONS OFF)  # -std=c++20, not gnu++20, for our own targets
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies (Debian 12: libeigen3-dev 3.4.0, libboost-dev 1.74).
+if(POLICY CMP0167)  # CMake >= 3.30: use Boost's own BoostConfig.cmake, not FindBoost
+  cmake_policy(SET CMP0167 NEW)
+endif()
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+# ---------------------------------------------------------------------------------------------
+# The library: an INTERFACE target, exported as powdem::powdem.
+add_library(powdem INTERFACE)
+add_library(powdem::powdem ALIAS powdem)
+set_target_properties(powdem PROPERTIES EXPORT_NAME powdem)
+target_include_directories(powdem INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(powdem INTERFACE cxx_std_20)
+target_link_libraries(powdem INTERFACE Eigen3::Eigen Boost::headers)
+
+# ---------------------------------------------------------------------------------------------
+# Install + package files. Header-only, so the package lives under share/ (ARCH_INDEPENDENT).
+if(POWDEM_INSTALL)
+  set(POWDEM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_DATADIR}/cmake/powdem"
+      CACHE STRING "Where powdemConfig.cmake is installed, relative to the prefix")
+  mark_as_advanced(POWDEM_INSTALL_CMAKEDIR)
+
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/"
+          DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
+          FILES_MATCHING PATTERN "*.hpp")
+  install(TARGETS powdem EXPORT powdemTargets)
+  install(EXPORT powdemTargets
+          NAMESPACE powdem::
+          FILE powdemTargets.cmake
+          DESTINATION "${POWDEM_INSTALL_CMAKEDIR}")
+
+  configure_package_config_file(
+    "${PROJECT_SOURCE_DIR}/cmake/powdemConfig.cmake.in"
+    "${PROJECT_BINARY_DIR}/powdemConfig.cmake"
+    INSTALL_DESTINATION "${POWDEM_INSTALL_CMAKEDIR}")
+  write_basic_package_version_file(
+    "${PROJECT_BINARY_DIR}/powdemConfigVersion.cmake"
+    VERSION "${PROJECT_VERSION}"
+    COMPATIBILITY SameMajorVersion
+    ARCH_INDEPENDENT)
+  install(FILES
+            "${PROJECT_BINARY_DIR}/powdemConfig.cmake"
+            "${PROJECT_BINARY_DIR}/powdemConfigVersion.cmake"
+          DESTINATION "${POWDEM_INSTALL_CMAKEDIR}")
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Development targets: tests, examples, benchmarks. Warnings/sanitizers apply to these only.
+if(POWDEM_BUILD_TESTS OR POWDEM_BUILD_EXAMPLES OR POWDEM_BUILD_BENCHMARKS)
+  include("${PROJECT_SOURCE_DIR}/cmake/PowdemDevOptions.cmake")
+endif()
+
+if(POWDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(POWDEM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(POWDEM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+if(PROJECT_IS_TOP_LEVEL)
+  message(STATUS "powdem ${PROJECT_VERSION}: tests=${POWDEM_BUILD_TESTS} examples=${POWDEM_BUILD_EXAMPLES} "
+                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
+                 "build type=${CMAKE_BUILD_TYPE}")
+endif()
