@@ -1,5 +1,5 @@
 #pragma once
-// Umbrella header: everything public in powdem.
+// Umbrella header: everything public in powdem, layer by layer (architecture.md).
 
 #include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
@@ -21,4 +21,35 @@
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/contact/species_table.hpp"
 
+#include "powdem/analysis/packing_statistics.hpp"
+#include "powdem/analysis/quasi_static_indicators.hpp"
 #include "powdem/analysis/springback.hpp"
+
+#include "powdem/cell/affine_deformation.hpp"
+#include "powdem/cell/periodic_cell.hpp"
+
+#include "powdem/neighbour/brute_force_pairs.hpp"
+#include "powdem/neighbour/contact_store.hpp"
+#include "powdem/neighbour/for_each_pair.hpp"
+#include "powdem/neighbour/index_pair.hpp"
+#include "powdem/neighbour/linked_cells.hpp"
+#include "powdem/neighbour/verlet_list.hpp"
+
+#include "powdem/integrate/critical_time_step.hpp"
+#include "powdem/integrate/damping.hpp"
+#include "powdem/integrate/mass_scaling.hpp"
+#include "powdem/integrate/particles.hpp"
+#include "powdem/integrate/velocity_verlet.hpp"
+
+#include "powdem/stress/love_weber.hpp"
+
+#include "powdem/control/run.hpp"
+#include "powdem/control/stop_criteria.hpp"
+#include "powdem/control/strain_rate_control.hpp"
+
+#include "powdem/packing/random_packing.hpp"
+
+#include "powdem/io/checkpoint.hpp"
+
+#include "powdem/simulation/simulation.hpp"
+#include "powdem/simulation/simulation_failure.hpp"

@@ -407,7 +407,7 @@ TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: unloading follows Eq. 11 at x from t
         const LD s = (LD(h0) - LD(h)) / H;
         const LD expected = fig.ref.load(LD(h0), x);
         const auto at = unloading.load_at_recovery(h0 - h);
-        const T from_mj = at.load_without_adhesion + at.adhesion_load;
+        const T from_mj = at.load_without_adhesion + unloading.adhesion_load(at.radius_ratio);
         INFO("h_u / h_u(0) = " << double(s) << ", x = " << double(x) << ", N = " << r.force << ", reference "
                                << double(expected) << ", ElasticUnloading " << from_mj);
         REQUIRE(r.state == NormalState::unloading);

@@ -7,7 +7,10 @@
 //   L::history_type                     per-contact memory; default-constructed = untouched pair;
 //                                       trivially copyable; an empty type when the law needs none
 //   law.evaluate(h, pair, history)      NormalResponse<T> for overlap h (> 0: interpenetration),
-//                                       updating history. noexcept, never throws.
+//                                       updating history. noexcept, never throws. Its
+//                                       contact_radius is the radius a of the contact: CoulombFriction
+//                                       takes its sticking stiffness 2 E_pq a from it, and a = 0 means
+//                                       no tangential resistance
 //   law.stiffness(h, pair, history)     an upper bound of |dN/dh| in the current state, for the
 //                                       critical time step
 //   law.interaction_range(pair)         the largest surface gap (m, >= 0) at which the law can still

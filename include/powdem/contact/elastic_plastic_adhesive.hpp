@@ -35,7 +35,7 @@ namespace powdem {
 
 // How adhesion enters elastic unloading.
 enum class AdhesionModel : std::uint8_t {
-    none,                     // first term of Eq. 11 only; compiled without any adhesion work
+    none,                     // first term of Eq. 11 only: no c, no snap root, no adhesion term evaluated
     paper,                    // Eq. 9-13 as published: h_u from Eq. 10, snap at the load maximum (Eq. 13)
     displacement_consistent,  // section 3 (i): h_u + sqrt(2 pi w a / E_pq), fails where dh/da = 0
 };
@@ -180,7 +180,9 @@ private:
         } else {
             const auto point = u.load_at_recovery(recovered);  // inverse of Eq. 10, then Eq. 11
             if (point.radius_ratio <= history.detach_radius_ratio) return detach(history);
-            return {point.load_without_adhesion + point.adhesion_load, point.radius_ratio * a0, NormalState::unloading};
+            T force = point.load_without_adhesion;
+            if constexpr (adhesive) force += u.adhesion_load(point.radius_ratio);
+            return {force, point.radius_ratio * a0, NormalState::unloading};
         }
     }
 

@@ -172,16 +172,16 @@ public:
 
     // Eq. 11 at the recovered indentation h_u itself: s = sqrt(1 - x^2) = h_u / h_u(0) is exact
     // there, so near x = 1 (just below h0) the load keeps the precision of the overlap instead of
-    // losing ~sqrt(eps) through the rounded x. Returns {x, N without adhesion, adhesion term}.
+    // losing ~sqrt(eps) through the rounded x. Returns x and the load without adhesion; add
+    // adhesion_load(x) for Eq. 11 in full.
     struct LoadAtRecovery {
         T radius_ratio;
         T load_without_adhesion;
-        T adhesion_load;
     };
     [[nodiscard]] LoadAtRecovery load_at_recovery(T recovered) const noexcept {
         const T x = radius_ratio(recovered);
         const T s = std::clamp(recovered / full_recovery(), T(0), T(1));
-        return {x, T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x, s), adhesion_load(x)};
+        return {x, T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x, s)};
     }
 
     // The same given x and its complement s = sqrt(1 - x^2) computed elsewhere.

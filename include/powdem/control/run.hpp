@@ -23,13 +23,15 @@ struct NoObserver {
 };
 
 // Before each step the controller sets the velocity gradient from the current state; after it the
-// stop criterion is asked. observer(sim) runs every observe_every steps and once at the end.
+// stop criterion is asked (so at least one step runs). observer(sim) runs every observe_every
+// steps and once more on the last step if that is not one of them.
 // Failures (SimulationFailure) propagate: a run never ends silently on a broken state.
 template <class Sim, class Controller, class Stop, class Observer = NoObserver>
 RunResult run(Sim& sim, Controller&& controller, Stop&& stop, std::uint64_t max_steps, Observer&& observer = {},
               std::uint64_t observe_every = 1000) {
     if (observe_every == 0) throw invalid_parameter("powdem: observe_every = 0 is outside the allowed range [1, +inf)");
     RunResult result;
+    bool observed_last = false;
     while (true) {
         if (result.steps >= max_steps) {
             result.outcome = RunOutcome::step_limit;
@@ -38,10 +40,11 @@ RunResult run(Sim& sim, Controller&& controller, Stop&& stop, std::uint64_t max_
         sim.set_velocity_gradient(controller(sim));
         sim.step();
         ++result.steps;
-        if (result.steps % observe_every == 0) observer(sim);
+        observed_last = result.steps % observe_every == 0;
+        if (observed_last) observer(sim);
         if (stop(sim)) break;
     }
-    observer(sim);
+    if (!observed_last) observer(sim);  // the last step, once
     return result;
 }
 

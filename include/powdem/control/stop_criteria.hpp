@@ -2,7 +2,9 @@
 // Stop criteria of the loading paths (model.md section 8): callables `bool (const Sim&)`,
 // evaluated after every step. Stateful ones track an extremum.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "powdem/core/error.hpp"
@@ -33,19 +35,28 @@ struct ReachZeroStress {
 // Tension: the mean pressure passes through its (most negative) extremum, the tensile failure
 // pressure pf. Stops once the pressure has recovered to recovered_fraction x the extremum after it
 // (the contacts have collapsed and the packing no longer carries tension).
+// Tracks the extremum of an exponentially smoothed pressure (smoothing_steps, 1: raw) and only
+// accepts one deeper than threshold (Pa): at the start of a slow tension the raw pressure
+// fluctuates around zero by far more than it has yet gone negative.
 template <Real T>
 struct PassPressureMinimum {
     T recovered_fraction = T(0.5);
+    T threshold = T(0);
+    T smoothing_steps = T(1);
     T minimum = T(0);
+    T smoothed = T(0);
     std::uint64_t minimum_step = 0;
+    bool started = false;
     template <class Sim>
     bool operator()(const Sim& sim) {
         const T p = sim.mean_pressure();
-        if (p < minimum) {
-            minimum = p;
+        smoothed = started ? smoothed + (p - smoothed) / std::max(smoothing_steps, T(1)) : p;
+        started = true;
+        if (smoothed < minimum) {
+            minimum = smoothed;
             minimum_step = sim.step_count();
         }
-        return minimum < T(0) && p > recovered_fraction * minimum;
+        return minimum < -threshold && smoothed > recovered_fraction * minimum;
     }
     [[nodiscard]] T failure_pressure() const noexcept { return -minimum; }
 };
@@ -56,10 +67,10 @@ struct LoseContacts {
     T reference_coordination;
     T fraction;
     LoseContacts(T reference, T f)
-        : reference_coordination(require_positive("reference_coordination", reference)),
+        : reference_coordination(require_non_negative("reference_coordination", reference)),
           fraction(require_in_range("fraction", f, T(0), Bound::open, T(1), Bound::open)) {}
     template <class Sim>
-    bool operator()(const Sim& sim) const { return sim.coordination() < fraction * reference_coordination; }
+    bool operator()(const Sim& sim) const { return sim.coordination() <= fraction * reference_coordination; }
 };
 
 }  // namespace powdem

@@ -35,7 +35,9 @@ struct PackingRequest {
     RadiusDistribution<T> radii{};
     std::vector<T> species_volume_fractions{T(1)};  // per species, summing to 1
     std::uint64_t seed = 1;
-    std::size_t attempts_per_particle = 100000;  // random sequential addition gives up after these
+    // Random sequential addition gives up after these. Near 0.35 the last particles need many:
+    // 1e5 failed for 2 of 20 seeds at 400 particles, 1e6 placed all 20 (at most 0.34 s).
+    std::size_t attempts_per_particle = 1000000;
 };
 
 template <Real T>

@@ -53,7 +53,7 @@ struct SimulationSettings {
     T mass_scaling = T(1);          // uniform factor on every mass, >= 1
     T skin_ratio = T(0.2);          // Verlet skin over the mean radius (0.2 R = 0.1 d, as the peers)
     T max_overlap_ratio = T(0.5);   // h / min(r_p, r_q) above which the run stops
-    T energy_blow_up_factor = T(2); // kinetic energy above this x (work in + initial) stops the run
+    T energy_blow_up_factor = T(2); // kinetic energy above this x (work in + initial) stops the run; +inf: off
     std::size_t time_step_update_every = 50;  // steps between critical-step estimates
     DeformationScheme deformation = DeformationScheme::exponential;
 };
@@ -67,6 +67,7 @@ struct ContactView {
     const typename Model::history_type& history;
     ContactForce<T> force;      // re-evaluated on a copy of the history: the state is not advanced
     Vector3<T> branch;          // minimum image, first to second
+    Vector3<T> normal;          // unit, first to second
     T overlap;
 };
 
@@ -146,9 +147,25 @@ public:
         if (step_ == 0) update_time_step();  // re-evaluates the starting energy
     }
 
+    // All fluctuating velocities at once (one energy/time-step update instead of one per particle).
+    void set_velocities(std::span<const Vector3<T>> v) {
+        if (v.size() != particles_.size()) {
+            throw invalid_parameter("powdem: velocities has " + std::to_string(v.size()) + " entries, allowed exactly " +
+                                    std::to_string(particles_.size()));
+        }
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (!v[i].allFinite()) throw invalid_parameter("powdem: velocity of particle " + std::to_string(i) + " is not finite");
+        }
+        std::copy(v.begin(), v.end(), particles_.velocity.begin());
+        if (step_ == 0) update_time_step();
+    }
+
     // ---- observables -------------------------------------------------------------------------
-    // Eq. 15 with the forces of the last step; compression positive.
+    // Eq. 15 with the forces of the last step; compression positive. Not symmetric in general:
+    // with friction and without rotations the particles are not in moment equilibrium (0.8 % of
+    // the norm at D = 0.70, mu = 0.1); read symmetric_stress() for a continuum stress.
     [[nodiscard]] Matrix3<T> stress() const { return stress_.tensor(cell_.volume()); }
+    [[nodiscard]] Matrix3<T> symmetric_stress() const { return stress_.symmetric_part(cell_.volume()); }
     [[nodiscard]] T mean_pressure() const { return stress().trace() / T(3); }
     [[nodiscard]] T relative_density() const noexcept { return particles_.solid_volume() / cell_.volume(); }
     [[nodiscard]] std::size_t contacts_in_touch() const noexcept { return touching_; }
@@ -166,7 +183,7 @@ public:
             ContactKinematics<T> k{g.overlap, g.normal, Vector3<T>::Zero()};
             const ContactForce<T> f = model_.evaluate(k, pair, copy);
             if (!in_contact(f.normal.state)) return;
-            visit(ContactView<Model>{i, j, pair, store_[p], f, g.branch, g.overlap});
+            visit(ContactView<Model>{i, j, pair, store_[p], f, g.branch, g.normal, g.overlap});
         });
     }
 
@@ -216,6 +233,11 @@ public:
         T time, time_step, external_work, initial_kinetic_energy;
         std::vector<IndexPair> pairs;
         std::vector<history_type> histories;
+        // Results of the last force evaluation. A restore cannot recompute them: evaluating the
+        // laws again would advance every history a second time (the spring by v dt).
+        Matrix3<T> virial;  // Love-Weber sum (stress x volume): the next step's work, stress controllers
+        std::uint64_t contacts_in_touch;
+        T critical_time_step, energy_floor;
     };
 
     // The state, after a forced neighbour rebuild so that a resumed run (which rebuilds on
@@ -223,7 +245,8 @@ public:
     [[nodiscard]] State capture_state() {
         update_neighbours(true);
         State s{particles_, cell_.matrix(), velocity_gradient_, step_, time_, time_step_, external_work_,
-                initial_kinetic_energy_, collect_pairs(list_), {}};
+                initial_kinetic_energy_, collect_pairs(list_), {}, stress_.virial(), touching_,
+                critical_time_step_, energy_floor_};
         s.histories.reserve(s.pairs.size());
         for (std::size_t p = 0; p < s.pairs.size(); ++p) s.histories.push_back(store_[p]);
         return s;
@@ -234,6 +257,19 @@ public:
             throw invalid_parameter("powdem: checkpoint holds " + std::to_string(s.particles.size()) +
                                     " particles, the simulation " + std::to_string(particles_.size()));
         }
+        for (std::size_t i = 0; i < s.particles.size(); ++i) {
+            const bool finite = s.particles.position[i].allFinite() && s.particles.velocity[i].allFinite() &&
+                                s.particles.force[i].allFinite();
+            if (!finite) throw invalid_parameter("powdem: checkpoint particle " + std::to_string(i) + " has a non-finite state");
+            if (s.particles.species[i] >= species_.size() || !(s.particles.radius[i] > T(0)) || !(s.particles.mass[i] > T(0))) {
+                throw invalid_parameter("powdem: checkpoint particle " + std::to_string(i) +
+                                        " has a species outside [0, " + std::to_string(species_.size() - 1) +
+                                        "] or a non-positive radius or mass");
+            }
+        }
+        if (s.particles.has_rotations() != Rotations) {
+            throw invalid_parameter("powdem: checkpoint rotational state does not match the simulation's Rotations");
+        }
         particles_ = s.particles;
         if (cell_.set_matrix(s.cell_matrix) != CellStatus::ok) throw invalid_parameter("powdem: checkpoint cell matrix is invalid");
         velocity_gradient_ = s.velocity_gradient;
@@ -242,14 +278,27 @@ public:
         time_step_ = s.time_step;
         external_work_ = s.external_work;
         initial_kinetic_energy_ = s.initial_kinetic_energy;
-        update_neighbours(true);
+        // Not update_neighbours(): what sync() carries over or drops are the histories of the
+        // state being replaced (all overwritten below), so a drop is no "contact history lost".
+        const NeighbourUpdate u = list_.build(cell_, particles_.position, particles_.radius);
+        if (u.status != NeighbourStatus::ok) {
+            throw invalid_parameter("powdem: checkpoint positions: " + std::string(to_string(u.status)));
+        }
+        (void)store_.sync(list_);
         // The rebuilt list holds the same pairs in the same order as the one captured.
         const std::vector<IndexPair> pairs = collect_pairs(list_);
         if (pairs.size() != s.pairs.size() || !std::equal(pairs.begin(), pairs.end(), s.pairs.begin())) {
             throw invalid_parameter("powdem: checkpoint contact list does not match the restored positions");
         }
         for (std::size_t p = 0; p < pairs.size(); ++p) store_[p] = s.histories[p];
-        compute_forces();
+        // Forces and torques are the state's own (particles_). The Love-Weber sum is rebuilt
+        // exactly: each add() puts one row of the virial into a zero matrix (1 x v and 0 x v are
+        // exact; a sum that starts from +0 is never -0, so no sign of zero is lost).
+        stress_.clear();
+        for (int k = 0; k < 3; ++k) stress_.add(Vector3<T>::Unit(k), s.virial.row(k).transpose());
+        touching_ = static_cast<std::size_t>(s.contacts_in_touch);
+        critical_time_step_ = s.critical_time_step;
+        energy_floor_ = s.energy_floor;
     }
 
 private:
@@ -318,7 +367,10 @@ private:
         const NeighbourUpdate u = force_rebuild ? list_.build(cell_, particles_.position, particles_.radius)
                                                 : list_.update(cell_, particles_.position, particles_.radius);
         if (u.status != NeighbourStatus::ok) {
-            fail(FailureCause::neighbour_failure, u.particle, SimulationFailure::nowhere, std::string(to_string(u.status)));
+            // A NaN position is found first by the neighbour update: report it as what it is.
+            const FailureCause cause = u.status == NeighbourStatus::non_finite_position ? FailureCause::non_finite_state
+                                                                                      : FailureCause::neighbour_failure;
+            fail(cause, u.particle, SimulationFailure::nowhere, std::string(to_string(u.status)));
         }
         if (!u.rebuilt) return;
         const ContactSyncReport report = store_.sync(list_);
@@ -397,7 +449,10 @@ private:
                 fail(FailureCause::non_finite_state, i, SimulationFailure::nowhere, "position, velocity or force is NaN or inf");
             }
         }
-        // A passive packing cannot hold more kinetic energy than the boundary put in.
+        // A passive packing cannot hold more kinetic energy than the boundary put in. Laws that
+        // release stored attraction (a cohesive user law with interaction_range > 0) break that
+        // premise: set energy_blow_up_factor = +inf to turn the check off for them.
+        if (std::isinf(settings_.energy_blow_up_factor)) return;
         const T kinetic = particles_.kinetic_energy();
         const T budget = settings_.energy_blow_up_factor * (std::max(external_work_, T(0)) + initial_kinetic_energy_) +
                          energy_floor_;
@@ -416,8 +471,12 @@ private:
         for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
             const Geometry g = geometry(i, j);
             const history_type& history = store_[p];
-            if (g.overlap <= T(0) && !history_is_active(history)) return;
-            const T k = model_.stiffness(std::max(g.overlap, T(0)), pair_of(i, j), history);
+            // Pairs act from a gap of interaction_range on (0 for the paper's laws): count them
+            // from there, and never hand a negative overlap to a law that acts only in contact.
+            const T range = list_.interaction_range();
+            if (g.overlap <= -range && !history_is_active(history)) return;
+            const T overlap = range > T(0) ? g.overlap : std::max(g.overlap, T(0));
+            const T k = model_.stiffness(overlap, pair_of(i, j), history);
             if (k > T(0)) bound.add_contact(i, j, k);
         });
         critical_time_step_ = std::min(bound.value(), first_contact_time_step());
@@ -450,7 +509,7 @@ private:
 
     T first_contact_time_step() const {
         T best = std::numeric_limits<T>::infinity();
-        const auto [rmin, rmax] = std::minmax_element(particles_.radius.begin(), particles_.radius.end());
+        const auto rmax = std::max_element(particles_.radius.begin(), particles_.radius.end());
         const T m = *std::min_element(particles_.mass.begin(), particles_.mass.end());
         for (std::size_t p = 0; p < species_.size(); ++p) {
             for (std::size_t q = 0; q < species_.size(); ++q) {
@@ -460,7 +519,6 @@ private:
                 if (k > T(0)) best = std::min(best, two_body_critical_time_step(m, m, k) / T(2));
             }
         }
-        (void)rmin;
         return best;
     }
 
