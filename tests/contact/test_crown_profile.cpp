@@ -3,7 +3,7 @@
 // Eq. 10, the crown height of Eq. 6, the far-field point load, and its continuity at r = a and
 // across r = a0 (where the library switches to the reciprocal-modulus transformation).
 //
-// Set POWDEM_REPORT_ERRORS=1 to print the largest error each test observed.
+// Set POWDEM_TEST_REPORT=1 to print the largest error each test observed.
 
 #include <catch2/catch.hpp>
 
@@ -31,7 +31,7 @@ constexpr ld pi_ld = std::numbers::pi_v<ld>;
 constexpr ld eps_ld = std::numeric_limits<ld>::epsilon();
 
 void report(const std::string& line) {
-    if (std::getenv("POWDEM_REPORT_ERRORS")) WARN(line);
+    if (std::getenv("POWDEM_TEST_REPORT")) WARN(line);
 }
 
 // The Fig. 3 contact's p0, a0, E (model.md section 8); w plays no part in the profile.

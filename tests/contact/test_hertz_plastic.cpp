@@ -2,7 +2,7 @@
 // the switch at h_y and its force continuity, checked against closed forms, numerical
 // derivatives and an independent bisection for the crossing.
 //
-// Set POWDEM_REPORT_ERRORS=1 to print the largest error each test observed.
+// Set POWDEM_TEST_REPORT=1 to print the largest error each test observed.
 
 #include <catch2/catch.hpp>
 
@@ -26,7 +26,7 @@ namespace {
 
 template <class... Parts>
 void report(const Parts&... parts) {
-    if (!std::getenv("POWDEM_REPORT_ERRORS")) return;
+    if (!std::getenv("POWDEM_TEST_REPORT")) return;
     std::ostringstream line;
     (line << ... << parts);
     WARN(line.str());

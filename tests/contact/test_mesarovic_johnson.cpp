@@ -3,7 +3,7 @@
 // receded pressure, an independent series for asin(x) - x sqrt(1-x^2), numerical derivatives and
 // the small-c asymptotics derived below.
 //
-// Set POWDEM_REPORT_ERRORS=1 to print the largest error each test observed.
+// Set POWDEM_TEST_REPORT=1 to print the largest error each test observed.
 
 #include <catch2/catch.hpp>
 
@@ -34,7 +34,7 @@ using ld = long double;
 constexpr ld pi_ld = std::numbers::pi_v<ld>;
 
 void report(const std::string& line) {
-    if (std::getenv("POWDEM_REPORT_ERRORS")) WARN(line);
+    if (std::getenv("POWDEM_TEST_REPORT")) WARN(line);
 }
 
 template <class T>

@@ -12,7 +12,7 @@
 //                                    r > a0 without the reciprocal-modulus transformation
 //
 // Each check requires |error| <= (a few ulps) x (a stated condition number kappa). Set
-// POWDEM_REPORT_ERRORS=1 to print the largest error each test observed.
+// POWDEM_TEST_REPORT=1 to print the largest error each test observed.
 
 #include <catch2/catch.hpp>
 
@@ -44,7 +44,7 @@ constexpr ld eps_ld = std::numeric_limits<ld>::epsilon();
 
 template <class... Parts>
 void report(const Parts&... parts) {
-    if (!std::getenv("POWDEM_REPORT_ERRORS")) return;
+    if (!std::getenv("POWDEM_TEST_REPORT")) return;
     std::ostringstream line;
     (line << ... << parts);
     WARN(line.str());
