@@ -40,7 +40,7 @@ Simulation<Model>& compacted(int particles, T density) {
         const Packing<T> p = random_loose_packing(request);
         slot = std::make_unique<Simulation<Model>>(make_model<Model>(), SpeciesTable<T>({fig3_material<T>()}), p.cell,
                                                    p.positions, p.radii, p.species, LocalDamping<T>(T(0.7)));
-        run(*slot, isostatic(T(-3000)), ReachRelativeDensity<T>(density), 10'000'000);
+        run(*slot, isostatic(T(-1000)), ReachRelativeDensity<T>(density), 10'000'000);
         slot->set_velocity_gradient(T(-30) * Matrix3<T>::Identity());
     }
     return *slot;

@@ -91,7 +91,7 @@ template <class T>
 bool same_history(const ElasticPlasticHistory<T>& a, const ElasticPlasticHistory<T>& b) {
     return a.max_indentation == b.max_indentation && a.adhesion_parameter == b.adhesion_parameter &&
            a.detach_radius_ratio == b.detach_radius_ratio && a.touch_indentation == b.touch_indentation &&
-           a.state == b.state;
+           a.state == b.state && a.detachment_exact == b.detachment_exact;
 }
 
 // A path of overlaps with tangential motion and a slowly turning normal: load, unload through the

@@ -621,9 +621,13 @@ TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: re-contact follows the no-adhesion c
     INFO("c at h1 = " << double(c1) << ", history " << history.adhesion_parameter);
     REQUIRE(std::abs(LD(history.adhesion_parameter) - c1) <= 16 * eps<T> * c1);
     REQUIRE(c1 < fig.ref.c(LD(h0)));  // c ~ 1/a0: a larger contact adheres relatively less
-    REQUIRE(std::abs(LD(history.detach_radius_ratio) - snap_x(c1)) <= 16 * eps<T> * snap_x(c1));
-    REQUIRE(std::abs(LD(history.touch_indentation) - (LD(h1) - fig.ref.recovered(LD(h1), snap_x(c1)))) <=
+    const auto detachment = law.detachment(fig.pair, history);
+    REQUIRE(std::abs(LD(detachment.radius_ratio) - snap_x(c1)) <= 16 * eps<T> * snap_x(c1));
+    REQUIRE(std::abs(LD(detachment.touch_indentation) - (LD(h1) - fig.ref.recovered(LD(h1), snap_x(c1)))) <=
             16 * eps<T> * LD(h1));
+    // Until the contact nears it, the history holds only the cheap upper bound of the snap ratio.
+    REQUIRE_FALSE(history.detachment_exact);
+    REQUIRE(history.detach_radius_ratio >= detachment.radius_ratio);
 }
 
 TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: a contact never loaded past h_y unloads along Hertz without adhesion",

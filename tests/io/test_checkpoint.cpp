@@ -105,7 +105,8 @@ bool same_bits(const History& a, const History& b) {
     const auto& m = b.normal;
     bool same = same_bits(n.max_indentation, m.max_indentation) && same_bits(n.adhesion_parameter, m.adhesion_parameter) &&
                 same_bits(n.detach_radius_ratio, m.detach_radius_ratio) &&
-                same_bits(n.touch_indentation, m.touch_indentation) && n.state == m.state;
+                same_bits(n.touch_indentation, m.touch_indentation) && n.state == m.state &&
+                n.detachment_exact == m.detachment_exact;
     for (int k = 0; k < 3; ++k) same = same && same_bits(a.tangential.elongation[k], b.tangential.elongation[k]);
     return same;
 }

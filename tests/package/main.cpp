@@ -26,7 +26,7 @@ int main() {
         // Eq. 4-5 at h0: N0 = 6 pi c2 Sigma r h0 is the load at the start of unloading; the
         // contact is now unloading with the snap ratio of Eq. 13 fixed.
         const double n0 = 6 * std::numbers::pi * 1.43 * 400e6 * 75e-6 * h0;
-        const double x = history.normal.detach_radius_ratio;
+        const double x = model.normal().detachment(pair, history.normal).radius_ratio;
         const double c = history.normal.adhesion_parameter;
         const bool snap_ok = std::abs(x * x * x / (1 - x * x) - 9.0 / 4.0 * (std::numbers::pi - 2) * c) < 1e-12;
         ContactKinematics<double> back{h0, Vector3<double>::UnitX(), Vector3<double>::Zero()};

@@ -48,6 +48,12 @@ struct ElasticPlasticHistory {
     T detach_radius_ratio{};  // x at which the current branch detaches (Eq. 13 or its variant)
     T touch_indentation{};    // overlap above which a detached pair is in contact again
     NormalState state = NormalState::separated;
+    // Paper model: false while detach_radius_ratio holds only the upper bound (9(pi-2)c/4)^(1/3)
+    // of the Eq. 13 root (x^3 = k(1 - x^2) <= k) and touch_indentation is not yet set. The exact
+    // root (toms748) is solved when a contact first gets that far, so that the many contacts that
+    // start unloading and never approach a snap (or flip back to plastic loading) pay a cube
+    // root, not a root search. ElasticPlasticAdhesive::detachment() gives the exact values anytime.
+    bool detachment_exact = false;
 
     // Scalars only: the same for either particle order (ContactStore re-indexing).
     static constexpr bool swap_symmetric = true;
@@ -95,6 +101,20 @@ public:
         return history.max_indentation > T(0) ? loading_.plastic_contact_radius(history.max_indentation, pair) : T(0);
     }
 
+    // Where the current unloading branch detaches and re-touches, exact (solving Eq. 13 now if the
+    // branch has not needed it yet; the history is not changed).
+    struct Detachment {
+        T radius_ratio;
+        T touch_indentation;
+    };
+    [[nodiscard]] Detachment detachment(const PairProperties<T>& pair, const history_type& history) const {
+        history_type copy = history;
+        if (copy.max_indentation > T(0) && !copy.detachment_exact) {
+            settle_detachment(unloading_of(pair, copy, adhesive), copy);
+        }
+        return {copy.detach_radius_ratio, copy.touch_indentation};
+    }
+
     // The regime of the current unloading branch's c, for reporting contacts outside the model.
     [[nodiscard]] static AdhesionRegime adhesion_regime(const history_type& history) noexcept {
         return classify_adhesion(history.adhesion_parameter);
@@ -102,6 +122,7 @@ public:
 
 private:
     static constexpr bool adhesive = Adhesion != AdhesionModel::none;
+    static constexpr T snap_constant = T(9) / T(4) * (std::numbers::pi_v<T> - T(2));  // Eq. 13: x^3/(1-x^2) = k
 
     NormalResponse<T> never_plastic(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
         if (h <= T(0)) {  // a NaN overlap falls through and poisons the force: the engine's check sees it
@@ -142,12 +163,11 @@ private:
             const T c = u.adhesion_parameter();
             history.adhesion_parameter = c;
             if constexpr (Adhesion == AdhesionModel::paper) {
-                // c comes from validated pair properties: the unchecked root (NaN would propagate).
-                history.detach_radius_ratio = detail::cube_ratio_root(T(9) / T(4) * (std::numbers::pi_v<T> - T(2)) * c);
-                // Eq. 9-10 leave no gap at the snap: the detached surfaces are taken to touch again
-                // at the overlap where they snapped (above the residual overlap).
-                history.touch_indentation =
-                    std::max(residual, h0 - u.recovered_indentation(history.detach_radius_ratio));
+                // The exact Eq. 13 root is settled only if the contact gets near it (see the history).
+                history.detach_radius_ratio = std::cbrt(snap_constant * c);
+                history.touch_indentation = residual;
+                history.detachment_exact = false;
+                return;
             } else {
                 history.detach_radius_ratio = detail::cube_ratio_root((std::numbers::pi_v<T> - T(2)) / T(4) * c);
                 // The adhesive punch displacement opens a real gap at failure: the surfaces meet
@@ -156,6 +176,20 @@ private:
                     std::max(residual, h0 - u.consistent_recovered_indentation(history.detach_radius_ratio));
             }
         }
+        history.detachment_exact = true;
+    }
+
+    // Paper model: the exact snap (Eq. 13, toms748) of the current branch and its re-touch overlap.
+    void settle_detachment(const ElasticUnloading<T>& u, history_type& history) const noexcept {
+        if constexpr (Adhesion == AdhesionModel::paper) {
+            // c comes from validated pair properties: the unchecked root (NaN would propagate).
+            history.detach_radius_ratio = detail::cube_ratio_root(snap_constant * history.adhesion_parameter);
+            // Eq. 9-10 leave no gap at the snap: the detached surfaces are taken to touch again at
+            // the overlap where they snapped (above the residual overlap).
+            history.touch_indentation = std::max(history.max_indentation - u.full_recovery(),
+                                                 history.max_indentation - u.recovered_indentation(history.detach_radius_ratio));
+        }
+        history.detachment_exact = true;
     }
 
     NormalResponse<T> adhesive_branch(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
@@ -179,7 +213,10 @@ private:
             return {u.load_without_adhesion(x, s) + u.adhesion_load(x), x * a0, NormalState::unloading};
         } else {
             const auto point = u.load_at_recovery(recovered);  // inverse of Eq. 10, then Eq. 11
-            if (point.radius_ratio <= history.detach_radius_ratio) return detach(history);
+            if (point.radius_ratio <= history.detach_radius_ratio) {
+                if (!history.detachment_exact) settle_detachment(u, history);  // below the bound: solve Eq. 13
+                if (point.radius_ratio <= history.detach_radius_ratio) return detach(history);
+            }
             T force = point.load_without_adhesion;
             if constexpr (adhesive) force += u.adhesion_load(point.radius_ratio);
             return {force, point.radius_ratio * a0, NormalState::unloading};
