@@ -295,7 +295,8 @@ void first_unloading_step(benchmark::State& state, const char* label) {
 
 void BM_Chained_first_unloading_step_paper(benchmark::State& state) {
     first_unloading_step<AdhesionModel::paper>(
-        state, "ElasticPlasticAdhesive<paper>, first unloading step: c (Eq. 6) + snap root (Eq. 13, toms748)");
+        state, "ElasticPlasticAdhesive<paper>, first unloading step: c (Eq. 6) + cube-root bound of the snap "
+               "(the toms748 root waits until x nears it)");
 }
 BENCHMARK(BM_Chained_first_unloading_step_paper);
 
