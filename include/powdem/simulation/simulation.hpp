@@ -27,6 +27,7 @@
 #include "powdem/integrate/critical_time_step.hpp"
 #include "powdem/integrate/damping.hpp"
 #include "powdem/integrate/particles.hpp"
+#include "powdem/integrate/velocity_verlet.hpp"
 #include "powdem/neighbour/contact_store.hpp"
 #include "powdem/neighbour/for_each_pair.hpp"
 #include "powdem/neighbour/verlet_list.hpp"
@@ -200,7 +201,7 @@ public:
     void step() {
         const T dt = time_step_;
         half_kick(dt);
-        for (std::size_t i = 0; i < particles_.size(); ++i) particles_.position[i] += dt * particles_.velocity[i];
+        drift<T>(particles_.position, particles_.velocity, dt);
         const Matrix3<T> increment = displacement_gradient_increment(velocity_gradient_, dt, settings_.deformation);
         // Stress power -V sigma:L, compression positive, with the stress of the last forces.
         external_work_ -= (stress_.virial().cwiseProduct(velocity_gradient_)).sum() * dt;
@@ -349,12 +350,9 @@ private:
     }
 
     void half_kick(T dt) noexcept {
-        const T half = dt / T(2);
-        for (std::size_t i = 0; i < particles_.size(); ++i) {
-            particles_.velocity[i] += half / particles_.mass[i] *
-                                      damping_(particles_.force[i], particles_.velocity[i], particles_.mass[i]);
-        }
+        powdem::half_kick<T>(particles_.velocity, particles_.force, particles_.mass, dt, damping_);
         if constexpr (Rotations) {
+            const T half = dt / T(2);
             for (std::size_t i = 0; i < particles_.size(); ++i) {
                 const T inertia = particles_.moment_of_inertia(i);
                 particles_.angular_velocity[i] +=
