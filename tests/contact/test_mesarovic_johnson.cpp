@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "segment_reference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -42,19 +44,7 @@ T rel_diff(T got, T expected) {
     return std::abs(got - expected) / std::abs(expected);
 }
 
-// asin(x) - x sqrt(1-x^2) = (phi - sin phi) / 2 with phi = 2 asin(x) (the circular-segment area),
-// summed from the alternating Taylor series of phi - sin phi in long double. Independent of the
-// library's series in x; the largest term (phi^3/6 <= 5.2 at phi = pi) is within a factor 2 of the
-// sum, so the result carries ~1e-18 relative error for every x in [0, 1].
-ld segment_reference(ld x) {
-    const ld phi = 2 * std::asin(x);
-    ld term = phi, sum = 0;
-    for (int k = 1; k <= 40; ++k) {
-        term *= phi * phi / ld((2 * k) * (2 * k + 1));
-        sum += (k % 2 == 1) ? term : -term;
-    }
-    return sum / 2;
-}
+using powdem_test::segment_reference;
 
 // The Fig. 3 contact (model.md section 8): R = 150 um, E = 120 GPa, nu = 0.34, Sigma = 400 MPa,
 // w = 0.5 J/m^2, loaded plastically to h0 / R = 0.15.

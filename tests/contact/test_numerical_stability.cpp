@@ -16,6 +16,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "segment_reference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -56,17 +58,7 @@ std::vector<double> log_space(double lo, double hi, int n) {
     return v;
 }
 
-// (phi - sin phi) / 2 with phi = 2 asin(x), from the alternating series of phi - sin phi; its
-// largest term (<= 5.2) is within a factor 2 of the sum, so ~1e-18 relative for all x in [0, 1].
-ld segment_reference(ld x) {
-    const ld phi = 2 * std::asin(x);
-    ld term = phi, sum = 0;
-    for (int k = 1; k <= 40; ++k) {
-        term *= phi * phi / ld((2 * k) * (2 * k + 1));
-        sum += (k % 2 == 1) ? term : -term;
-    }
-    return sum / 2;
-}
+using powdem_test::segment_reference;
 
 // Root in (0, 1) of x^3 + k x^2 - k (Eq. 13 and the consistent variant): Newton from x = 1. The
 // cubic is increasing and convex on [0, 1], so the iterates decrease monotonically to the root.
