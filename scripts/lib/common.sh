@@ -11,7 +11,7 @@ POWDEM_APT_PACKAGES=(
   cmake g++ make
   libeigen3-dev libboost-dev
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
-  python3-matplotlib
+  python3-matplotlib parallel
 )
 
 POWDEM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

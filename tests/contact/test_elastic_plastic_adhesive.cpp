@@ -1190,3 +1190,47 @@ TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: without adhesion the law is continuo
                                            : state_name(jumps.front().from) + " -> " + state_name(jumps.front().to)));
     REQUIRE(jumps.empty());
 }
+
+// ---------------------------------------------------------------------------------------------
+// A branch begun under w = 0 and restarted with the pair's w (examples/powdem_compact shares one
+// compaction among several w this way).
+TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: restart_unloading_branch makes a w = 0 branch the branch of w",
+                   "[contact][elastic_plastic_adhesive]", float, double) {
+    using T = TestType;
+    for (const T w : {T(0.5), T(50)}) {
+        const Fig3<T> fig(w);
+        const Fig3<T> cohesionless(T(0));
+        const Law<T> law;
+        // Reference: loaded to h0 and unloaded a little under w all along.
+        auto reference = loaded_to(law, fig.pair, fig.h0);
+        const T start = fig.h0 * T(0.9999);
+        (void)law.evaluate(start, fig.pair, reference);
+        // The same contact unloaded to the same overlap under w = 0, then restarted with w.
+        auto restarted = loaded_to(law, cohesionless.pair, fig.h0);
+        (void)law.evaluate(start, cohesionless.pair, restarted);
+        REQUIRE(restarted.adhesion_parameter == T(0));
+        law.restart_unloading_branch(fig.pair, restarted);
+        // Every branch constant is computed by the same code from the same inputs: equal exactly.
+        REQUIRE(restarted.adhesion_parameter == reference.adhesion_parameter);
+        REQUIRE(restarted.detach_radius_ratio == reference.detach_radius_ratio);
+        REQUIRE(restarted.touch_indentation == reference.touch_indentation);
+        REQUIRE(restarted.state == NormalState::unloading);
+        // ... so the rest of the life, through the snap, is the same force for force.
+        const auto path = path_through<T>({start, T(0.5) * fig.h0}, 2000);
+        const auto a = run(law, fig.pair, path, reference);
+        const auto b = run(law, fig.pair, path, restarted);
+        bool snapped = false;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            REQUIRE(a[i].response.force == b[i].response.force);
+            REQUIRE(a[i].response.state == b[i].response.state);
+            snapped = snapped || a[i].response.state == NormalState::detached;
+        }
+        REQUIRE(snapped);  // the path reaches the snap, so Eq. 13's constants were exercised
+        // A contact not in an unloading branch is left alone.
+        auto plastic = loaded_to(law, cohesionless.pair, fig.h0);
+        const auto before = plastic;
+        law.restart_unloading_branch(fig.pair, plastic);
+        REQUIRE(plastic.adhesion_parameter == before.adhesion_parameter);
+        REQUIRE(plastic.state == NormalState::plastic);
+    }
+}

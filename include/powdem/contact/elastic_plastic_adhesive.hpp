@@ -115,6 +115,16 @@ public:
         return {copy.detach_radius_ratio, copy.touch_indentation};
     }
 
+    // Restarts the current unloading branch (state `unloading`) with the pair's w: c (Eq. 6), the
+    // snap (Eq. 13) and the re-touch overlap, as if the branch had begun with this w. For a state
+    // built under one w and continued under another, e.g. a compaction shared by several w (the
+    // force already reads w from the pair at every call; only these branch constants are fixed at
+    // the onset). Other states are left alone: their next unloading branch reads w anyway.
+    void restart_unloading_branch(const PairProperties<T>& pair, history_type& history) const noexcept {
+        if (history.state != NormalState::unloading || history.max_indentation == T(0)) return;
+        begin_unloading(unloading_of(pair, history, adhesive), history);
+    }
+
     // The regime of the current unloading branch's c, for reporting contacts outside the model.
     [[nodiscard]] static AdhesionRegime adhesion_regime(const history_type& history) noexcept {
         return classify_adhesion(history.adhesion_parameter);

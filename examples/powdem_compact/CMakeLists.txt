@@ -1,0 +1,70 @@
+# examples/powdem_compact: the powdem-compact tool (model.md section 8: isostatic and closed-die
+# compaction, unloading, tension, composites), its plot script and the sweep runner (sweep.py).
+#
+# Standalone, against an installed powdem:
+#   cmake -S examples/powdem_compact -B build-compact -DCMAKE_PREFIX_PATH=<powdem prefix>
+#   cmake --build build-compact && build-compact/powdem-compact --help
+cmake_minimum_required(VERSION 3.25)
+project(powdem_compact LANGUAGES CXX)
+
+if(NOT TARGET powdem::powdem)
+  find_package(powdem CONFIG REQUIRED)
+endif()
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP COMPONENTS CXX)
+
+if(EXISTS "/usr/bin/python3")
+  set(_compact_python "/usr/bin/python3")
+else()
+  find_program(_compact_python NAMES python3 python REQUIRED)
+endif()
+
+add_executable(powdem-compact powdem_compact.cpp)
+target_link_libraries(powdem-compact PRIVATE powdem::powdem CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(powdem-compact PRIVATE OpenMP::OpenMP_CXX)
+endif()
+target_compile_features(powdem-compact PRIVATE cxx_std_20)
+target_compile_definitions(powdem-compact PRIVATE
+  "POWDEM_COMPACT_PLOT_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/plot_compact.py\"")
+
+if(DEFINED CMAKE_RUNTIME_OUTPUT_DIRECTORY AND NOT CMAKE_RUNTIME_OUTPUT_DIRECTORY STREQUAL "")
+  set(_compact_bin_dir "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+else()
+  set(_compact_bin_dir "${CMAKE_CURRENT_BINARY_DIR}")
+endif()
+configure_file(plot_compact.py "${_compact_bin_dir}/plot_compact.py" COPYONLY)
+configure_file(sweep.py "${_compact_bin_dir}/powdem-sweep" COPYONLY)
+
+if(NOT TARGET powdem)
+  include(GNUInstallDirs)
+  install(TARGETS powdem-compact RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(PROGRAMS plot_compact.py DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(PROGRAMS sweep.py DESTINATION "${CMAKE_INSTALL_BINDIR}" RENAME powdem-sweep)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Integration tests (label `example`; small sizes, a few minutes in all): check_compact.py runs
+# the tool in a scratch folder and checks the files and the physics of each summary.
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  set(_checker "${CMAKE_CURRENT_SOURCE_DIR}/check_compact.py")
+  set(_scratch "${CMAKE_CURRENT_BINARY_DIR}/test-output")
+  set(_exe "$<TARGET_FILE:powdem-compact>")
+  foreach(_case IN ITEMS isostatic closed_die_proportional closed_die_non_proportional composite cohesionless
+                         elastic resume compacted_reuse bad_input sweep)
+    add_test(NAME powdem_compact_${_case}
+             COMMAND "${_compact_python}" "${_checker}" ${_case} --exe "${_exe}"
+                     --sweep "${CMAKE_CURRENT_SOURCE_DIR}/sweep.py" --dir "${_scratch}/${_case}")
+    set_tests_properties(powdem_compact_${_case} PROPERTIES LABELS example TIMEOUT 900)
+  endforeach()
+endif()
+
+# The convergence study of docs/validation.md at a small size (label validation): the script, its
+# GNU parallel path and its tables; the full study is `convergence.py` without --quick.
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  add_test(NAME powdem_compact_convergence_quick
+           COMMAND "${_compact_python}" "${CMAKE_CURRENT_SOURCE_DIR}/convergence.py" --quick --exe "${_exe}"
+                   --out "${_scratch}/convergence_quick")
+  set_tests_properties(powdem_compact_convergence_quick PROPERTIES LABELS "example;validation" TIMEOUT 900)
+endif()

@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""The convergence study of docs/validation.md: how the isostatic results of the Fig. 3 material
+depend on particle count, strain rate, mass upscaling, time step and seed.
+
+    convergence.py --exe build/bin/powdem-compact --out convergence [--jobs 2] [--quick]
+
+Every run is one powdem-compact call, run through GNU parallel; a run whose summary exists is not
+rerun. Writes convergence.csv and convergence.md (the tables of docs/validation.md) into --out.
+--quick runs a reduced set at 150 particles (a smoke test of the script).
+"""
+import argparse
+import csv
+import json
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+KEYS = ["springback", "springback_eq18", "springback_over_eq18", "coordination_before_unloading", "contact_loss",
+        "contact_radius_ratio_unloaded", "pf_over_p0", "cbar"]
+
+
+def studies(quick):
+    n = 150 if quick else 400
+    runs = []  # (study, label, options)
+    densities = [0.80] if quick else [0.70, 0.80, 0.90, 0.95]
+    sizes = [n] if quick else [400, 4000]
+    for size in sizes:
+        for d0 in densities:
+            runs.append(("fig3", f"N{size}_D{d0:.2f}", ["--particles", str(size), "--relative-density", f"{d0:.2f}"]))
+    for rate in ([300, 100] if quick else [1000, 300, 100, 30]):
+        runs.append(("strain_rate", f"rate{rate}", ["--particles", str(n), "--strain-rate", str(rate)]))
+    for m in ([1, 10] if quick else [1, 10, 100]):
+        runs.append(("mass_scaling", f"mass{m}", ["--particles", str(n), "--mass-scaling", str(m)]))
+    for safety in ([0.2] if quick else [0.1, 0.2, 0.4]):
+        runs.append(("time_step_safety", f"dt{safety}", ["--particles", str(n), "--time-step-safety", str(safety)]))
+    for seed in ([1] if quick else [1, 2, 3, 4]):
+        runs.append(("seed", f"seed{seed}", ["--particles", str(n), "--seed", str(seed)]))
+    return runs
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--exe", default="build/bin/powdem-compact")
+    p.add_argument("--out", default="convergence")
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--quick", action="store_true")
+    a = p.parse_args()
+    if shutil.which("parallel") is None:
+        sys.exit("convergence.py: GNU parallel is not installed (Debian: apt-get install parallel)")
+    out = Path(a.out).resolve()
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+    exe = str(Path(a.exe).resolve())
+    runs = studies(a.quick)
+    # The same run may appear in two studies (the defaults): run each folder once.
+    unique = {}
+    for study, label, options in runs:
+        key = " ".join(options)
+        unique.setdefault(key, (label, options))
+    lines = []
+    folder_of = {}
+    for key, (label, options) in unique.items():
+        folder = out / "runs" / label
+        folder_of[key] = folder
+        cmd = [exe, *options, "--quiet", "--no-plot", "--out", str(folder)]
+        lines.append(f"test -f {shlex.quote(str(folder / 'summary.json'))} || " + " ".join(shlex.quote(c) for c in cmd) +
+                     f" > {shlex.quote(str(folder))}.log 2>&1")
+    (out / "jobs.txt").write_text("".join(line + "\n" for line in lines))
+    proc = subprocess.run(["parallel", "--will-cite", "--jobs", str(a.jobs), "--joblog", str(out / "jobs.log"), "::::",
+                        str(out / "jobs.txt")])
+    rows = []
+    for study, label, options in runs:
+        s = folder_of[" ".join(options)] / "summary.json"
+        if not s.is_file():
+            print(f"convergence.py: {label} has no summary (see its .log)", file=sys.stderr)
+            continue
+        j = json.loads(s.read_text())
+        row = {"study": study, "run": label, "particles": j["inputs"]["particles"],
+               "relative_density": j["inputs"]["relative_density"], "strain_rate": j["inputs"]["strain_rate"],
+               "mass_scaling": j["inputs"]["mass_scaling"], "time_step_safety": j["inputs"]["time_step_safety"],
+               "seed": j["inputs"]["seed"], "wall_time": j["performance"]["wall_time"],
+               "steps": j["performance"]["steps"],
+               "worst_inertial_number": j["quasi_static_worst"]["unloading_above_0.1_p0"]["inertial_number"],
+               "worst_unbalanced_force_ratio": j["quasi_static_worst"]["unloading_above_0.1_p0"]["unbalanced_force_ratio"]}
+        row.update({k: j[k] for k in KEYS})
+        rows.append(row)
+    fields = list(rows[0].keys()) if rows else []
+    with open(out / "convergence.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    fmt = lambda v, f="{:.4g}": "-" if v is None else f.format(v)
+    md = ["| study | run | N | D0 | rate 1/s | mass scaling | dt/dt_c | seed | e_u | e_u/e0u | Z0 | Delta Z | a/a0 | pf/p0 | "
+          "worst I | worst UFR | wall s |", "|" + "---|" * 17]
+    for r in rows:
+        md.append(f"| {r['study']} | {r['run']} | {r['particles']} | {r['relative_density']:.2f} | {r['strain_rate']:g} | "
+                  f"{r['mass_scaling']:g} | {r['time_step_safety']:g} | {r['seed']} | {fmt(r['springback'])} | "
+                  f"{fmt(r['springback_over_eq18'], '{:.3f}')} | {fmt(r['coordination_before_unloading'], '{:.2f}')} | "
+                  f"{fmt(r['contact_loss'], '{:.2f}')} | {fmt(r['contact_radius_ratio_unloaded'], '{:.3f}')} | "
+                  f"{fmt(r['pf_over_p0'], '{:.3g}')} | {fmt(r['worst_inertial_number'], '{:.2g}')} | "
+                  f"{fmt(r['worst_unbalanced_force_ratio'], '{:.2g}')} | {r['wall_time']:.1f} |")
+    (out / "convergence.md").write_text("\n".join(md) + "\n")
+    print("\n".join(md))
+    if proc.returncode != 0 or len(rows) != len(runs):
+        sys.exit("convergence.py: some runs failed (see jobs.log)")
+    # Every variant is a converged-enough run of the same compact: its springback is of Eq. 18's order
+    # (docs/validation.md: within 10-25 %; a factor 2 means a broken run, not a slow one).
+    bad = [r["run"] for r in rows if not 0.5 < r["springback_over_eq18"] < 2]
+    if bad:
+        sys.exit("convergence.py: springback far from Eq. 18 in " + ", ".join(bad))
+
+
+if __name__ == "__main__":
+    main()

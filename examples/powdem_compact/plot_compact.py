@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""Plots of one powdem-compact run folder.
+
+    plot_compact.py OUT_DIR
+
+pressure_density.png: mean pressure against relative density through loading, unloading and tension
+(the paper's Fig. 4). Closed die also stress_strain.png: sigma_33 and sigma_11 against the axial
+strain through loading and unloading (Fig. 9). Exit code 3: matplotlib is not installed.
+"""
+import csv
+import json
+import sys
+from pathlib import Path
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    sys.exit(3)
+
+
+def read_history(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for k, v in r.items():
+            if k != "stage":
+                r[k] = float(v)
+    return rows
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_compact.py OUT_DIR")
+    out = Path(sys.argv[1])
+    rows = read_history(out / "history.csv")
+    summary = json.loads((out / "summary.json").read_text())
+    colours = {"gas": "0.6", "compaction": "C0", "unloading": "C1", "tension": "C3"}
+
+    fig, (ax, inset) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for stage, colour in colours.items():
+        sel = [r for r in rows if r["stage"] == stage]
+        if sel:
+            for a in (ax, inset):
+                a.plot([r["relative_density"] for r in sel], [r["mean_pressure"] / 1e6 for r in sel], color=colour, label=stage)
+    ax.set_xlabel("relative density D")
+    ax.set_ylabel("mean pressure P (MPa)")
+    ax.set_title(f"{summary['experiment']}: D0 = {summary['relative_density_initial']:.3f} (Fig. 4)")
+    ax.legend()
+    # The unloaded end at the scale of the tensile strength.
+    tail = [r for r in rows if r["stage"] in ("unloading", "tension") and abs(r["mean_pressure"]) < 0.02 * summary["compaction_pressure"]]
+    if tail:
+        inset.set_xlim(min(r["relative_density"] for r in tail), max(r["relative_density"] for r in tail))
+        lo = min(r["mean_pressure"] for r in tail) / 1e6
+        hi = max(r["mean_pressure"] for r in tail) / 1e6
+        inset.set_ylim(lo - 0.1 * (hi - lo + 1e-9), hi + 0.1 * (hi - lo + 1e-9))
+    inset.axhline(0, color="k", lw=0.5)
+    inset.set_xlabel("relative density D")
+    inset.set_title("near zero pressure: springback and pf")
+    fig.tight_layout()
+    fig.savefig(out / "pressure_density.png", dpi=110)
+
+    if summary["experiment"] == "closed-die":
+        fig, ax = plt.subplots(figsize=(6, 4.2))
+        sel = [r for r in rows if r["stage"] in ("compaction", "unloading")]
+        e33 = [-r["strain_zz"] for r in sel]
+        ax.plot(e33, [r["stress_zz"] / 1e6 for r in sel], label="sigma_33 (axial)")
+        ax.plot(e33, [0.5 * (r["stress_xx"] + r["stress_yy"]) / 1e6 for r in sel], label="(sigma_11 + sigma_22)/2")
+        ax.set_xlabel("axial compressive strain -E_33")
+        ax.set_ylabel("stress (MPa)")
+        ax.set_title(f"closed die, {summary['unloading']} unloading (Fig. 9)")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out / "stress_strain.png", dpi=110)
+
+
+if __name__ == "__main__":
+    main()

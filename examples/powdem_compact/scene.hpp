@@ -1,0 +1,237 @@
+#pragma once
+// The scene of one powdem-compact run: every input of the experiment, with the defaults
+// (the paper's Fig. 3 material, mu = 0.1, isostatic, D0 = 0.80, 400 particles).
+//
+// One source of truth. add_scene_options() registers every field as a CLI11 option with its
+// range check; a scene file (--scene, TOML `key = value` lines with the option names) is read by
+// CLI11's own config parser, so the file and the command line share one set of names, ranges and
+// error messages, and the command line overrides the file. Unknown keys in the file are errors.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "powdem/contact/material.hpp"
+
+namespace powdem_compact {
+
+struct Scene {
+    // ---- experiment --------------------------------------------------------------------------
+    std::string experiment = "isostatic";       // isostatic | closed-die
+    std::string unloading = "proportional";     // closed die: proportional (Eq. 22) | non-proportional (Eq. 23)
+    std::string adhesion_model = "paper";       // paper | displacement-consistent (model.md section 3 (i))
+    std::size_t particles = 400;
+    double initial_density = 0.35;              // random loose packing
+    double relative_density = 0.80;             // D0
+    std::uint64_t seed = 1;
+    // ---- soft (plastic) particles: the Fig. 3 material ------------------------------------------
+    double youngs_modulus = 120e9;
+    double poisson_ratio = 0.34;
+    double yield_stress = 400e6;                // +inf (inf): elastic soft particles, Hertz alone
+    double mass_density = 7800;
+    double radius = 150e-6;
+    double work_of_adhesion = 0.5;
+    // ---- hard (elastic) particles (composites) -------------------------------------------------
+    double hard_fraction = 0;                   // f2, of the solid volume
+    double hard_youngs_modulus = 0;             // 0: 10 x youngs_modulus
+    double friction = 0.1;
+    // ---- loading and numerics ----------------------------------------------------------------
+    double strain_rate = 300;                   // |L| of the slow compaction, unloading (1/s)
+    double gas_rate_factor = 10;                // the contact-free gas phase runs this much faster
+    double gas_density = 0.55;                  // ... up to this relative density
+    double final_rate_factor = 0.01;            // the unloading tapers to this x strain_rate near P = 0
+    double mass_scaling = 1;
+    double damping = 0.3;                       // Cundall local damping
+    double time_step_safety = 0.2;              // dt / critical step
+    double skin = 0.2;                          // Verlet skin / radius
+    // The library's default stop is h / r = 0.5. The paper's compacts go to D0 = 0.95, where the
+    // mean overlap of Eq. 16 is 0.25 R and the axial contacts of a closed die reach twice the mean
+    // (D0 = 0.85 closed die stopped at 0.5): the tool allows 0.8 (the model is doubtful there
+    // anyway, model.md section 8, and the summary says so through D0).
+    double max_overlap_ratio = 0.8;
+    std::uint64_t max_steps = 50'000'000;       // per stage
+    // ---- run control and output (not part of the physics) ---------------------------------------
+    int threads = 1;
+    std::string out = "powdem-compact-out";
+    std::uint64_t checkpoint_every = 0;         // steps; 0: no periodic checkpoint
+    bool resume = false;
+    std::uint64_t stop_after = 0;               // stop at the first checkpoint at or after this step
+    std::string save_compacted;                 // write the state at D0 here (sweeps reuse it)
+    std::string from_compacted;                 // start from such a state: unloading with this scene's w
+    std::uint64_t vtk_every = 0;
+    std::uint64_t observe_every = 0;            // steps between history rows; 0: per stage defaults
+    bool quiet = false;
+    bool no_plot = false;
+    std::string python = "/usr/bin/python3";
+    std::string plot_script;
+
+    [[nodiscard]] double hard_modulus() const { return hard_youngs_modulus > 0 ? hard_youngs_modulus : 10 * youngs_modulus; }
+    [[nodiscard]] bool closed_die() const { return experiment == "closed-die"; }
+    [[nodiscard]] bool soft_is_elastic() const { return yield_stress == std::numeric_limits<double>::infinity(); }
+
+    [[nodiscard]] powdem::Material<double> soft_material() const {
+        return {youngs_modulus, poisson_ratio, yield_stress, mass_density, work_of_adhesion};
+    }
+    // Hard particles: elastic (no yield), same nu and density, no adhesion of their own (the
+    // species table gives soft-hard pairs the soft w and hard-hard pairs none, model.md section 8.3).
+    [[nodiscard]] powdem::Material<double> hard_material() const {
+        return {hard_modulus(), poisson_ratio, std::numeric_limits<double>::infinity(), mass_density, 0.0};
+    }
+};
+
+inline void add_scene_options(CLI::App& app, Scene& s) {
+    // The last occurrence wins (a command line may repeat an option, e.g. appended by a script).
+    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    auto positive = CLI::PositiveNumber;
+    app.add_option("--experiment", s.experiment, "isostatic | closed-die (compaction along x3, x1 and x2 held)")
+        ->check(CLI::IsMember({"isostatic", "closed-die"}))
+        ->capture_default_str();
+    app.add_option("--unloading", s.unloading,
+                   "closed die: proportional (Eq. 22) | non-proportional (Eq. 23); isostatic unloading is always isostatic")
+        ->check(CLI::IsMember({"proportional", "non-proportional"}))
+        ->capture_default_str();
+    app.add_option("--adhesion-model", s.adhesion_model,
+                   "paper (Eq. 9-13 as published) | displacement-consistent (model.md section 3 (i))")
+        ->check(CLI::IsMember({"paper", "displacement-consistent"}))
+        ->capture_default_str();
+    app.add_option("--particles", s.particles, "number of particles")
+        ->check(CLI::Range(std::size_t{20}, std::size_t{2'000'000}))
+        ->capture_default_str();
+    app.add_option("--initial-density", s.initial_density, "relative density of the random loose packing")
+        ->check(CLI::Range(0.05, 0.38))
+        ->capture_default_str();
+    app.add_option("--relative-density", s.relative_density, "D0 reached by compaction (the paper: 0.70-0.95)")
+        ->check(CLI::Range(0.64, 0.97))
+        ->capture_default_str();
+    app.add_option("--seed", s.seed, "seed of the random packing")->capture_default_str();
+    app.add_option("--youngs-modulus", s.youngs_modulus, "E of the soft particles, Pa")->check(positive)->capture_default_str();
+    app.add_option("--poisson-ratio", s.poisson_ratio, "nu of all particles")->check(CLI::Range(0.0, 0.4999))->capture_default_str();
+    app.add_option("--yield-stress", s.yield_stress, "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")
+        ->check(CLI::Range(1.0, std::numeric_limits<double>::infinity()))
+        ->capture_default_str();
+    app.add_option("--mass-density", s.mass_density, "rho of all particles, kg/m^3")->check(positive)->capture_default_str();
+    app.add_option("--radius", s.radius, "particle radius R, m (monosize)")->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+    app.add_option("--work-of-adhesion", s.work_of_adhesion, "w of soft-soft and soft-hard contacts, J/m^2 (0: no adhesion)")
+        ->check(CLI::Range(0.0, 1e4))
+        ->capture_default_str();
+    app.add_option("--hard-fraction", s.hard_fraction, "f2: solid volume fraction of hard elastic particles")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    app.add_option("--hard-youngs-modulus", s.hard_youngs_modulus, "E of the hard particles, Pa (0: 10 x --youngs-modulus)")
+        ->check(CLI::Range(0.0, 1e15))
+        ->capture_default_str();
+    app.add_option("--friction", s.friction, "Coulomb coefficient mu of every contact (0: no tangential force)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    app.add_option("--strain-rate", s.strain_rate,
+                   "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales "
+                   "with rate x sqrt(mass scaling)")
+        ->check(positive)
+        ->capture_default_str();
+    app.add_option("--gas-rate-factor", s.gas_rate_factor, "the gas phase below --gas-density runs this much faster (1: off)")
+        ->check(CLI::Range(1.0, 1000.0))
+        ->capture_default_str();
+    app.add_option("--gas-density", s.gas_density, "relative density where the slow compaction starts")
+        ->check(CLI::Range(0.36, 0.62))
+        ->capture_default_str();
+    app.add_option("--final-rate-factor", s.final_rate_factor,
+                   "below P = 0.1 P0 the unloading slows in proportion to P down to this x --strain-rate, the rate of the "
+                   "tension (1: no slow-down)")
+        ->check(CLI::Range(1e-4, 1.0))
+        ->capture_default_str();
+    app.add_option("--mass-scaling", s.mass_scaling, "factor (>= 1) on every mass: dt grows as its square root")
+        ->check(CLI::Range(1.0, 1e12))
+        ->capture_default_str();
+    app.add_option("--damping", s.damping, "Cundall local damping coefficient")->check(CLI::Range(0.0, 0.99))->capture_default_str();
+    app.add_option("--time-step-safety", s.time_step_safety, "time step over the critical step (Gershgorin bound)")
+        ->check(CLI::Range(0.001, 1.0))
+        ->capture_default_str();
+    app.add_option("--skin", s.skin, "Verlet skin over the radius")->check(CLI::Range(0.0, 2.0))->capture_default_str();
+    app.add_option("--max-overlap-ratio", s.max_overlap_ratio, "h / min(r) at which the run stops as a runaway overlap")
+        ->check(CLI::Range(0.01, 1.0))
+        ->capture_default_str();
+    app.add_option("--max-steps", s.max_steps, "steps allowed per stage before the run stops with an error")
+        ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()))
+        ->capture_default_str();
+    app.add_option("--threads", s.threads, "threads of the force loop (OpenMP builds)")->check(CLI::Range(1, 1024))->capture_default_str();
+    app.add_option("--out", s.out, "output folder (created)")->capture_default_str();
+    app.add_option("--checkpoint-every", s.checkpoint_every, "steps between checkpoints (<out>/checkpoint.ckpt; 0: none)")
+        ->capture_default_str();
+    app.add_flag("--resume", s.resume, "continue the run in --out from its checkpoint (same scene required)");
+    app.add_option("--stop-after", s.stop_after,
+                   "stop with a checkpoint at the first checkpoint step at or after this one (needs --checkpoint-every); "
+                   "continue with --resume")
+        ->capture_default_str();
+    app.add_option("--save-compacted", s.save_compacted, "write the compacted state at D0 to this file (sweeps)");
+    app.add_option("--from-compacted", s.from_compacted,
+                   "skip the compaction: start unloading from a --save-compacted file of the same scene (any w)");
+    app.add_option("--vtk-every", s.vtk_every, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)")
+        ->capture_default_str();
+    app.add_option("--observe-every", s.observe_every, "steps between history rows (0: 500 gas, 200 compaction, 20 after)")
+        ->capture_default_str();
+    app.add_flag("--quiet", s.quiet, "no progress lines on stderr");
+    app.add_flag("--no-plot", s.no_plot, "do not run the plot script");
+    app.add_option("--python", s.python, "python3 with matplotlib for the plots")->capture_default_str();
+    app.add_option("--plot-script", s.plot_script, "plot_compact.py (default: beside the executable, else the source tree)");
+}
+
+// Checks what single-option ranges cannot: combinations. Throws powdem::invalid_parameter.
+inline void validate_scene(const Scene& s) {
+    auto fail = [](const std::string& what) { throw powdem::invalid_parameter("powdem-compact: " + what); };
+    if (s.hard_fraction >= 1 && !s.soft_is_elastic()) fail("hard-fraction = 1 leaves no soft particle; allowed [0, 1)");
+    if (s.gas_rate_factor != 1 && s.gas_density <= s.initial_density) {
+        fail("gas-density = " + std::to_string(s.gas_density) + " must be above initial-density = " +
+             std::to_string(s.initial_density));
+    }
+    if (s.relative_density <= s.gas_density) {
+        fail("relative-density = " + std::to_string(s.relative_density) + " must be above gas-density = " +
+             std::to_string(s.gas_density));
+    }
+    if (s.stop_after > 0 && s.checkpoint_every == 0) fail("stop-after needs checkpoint-every > 0");
+    if (s.resume && !s.from_compacted.empty()) fail("resume and from-compacted exclude each other");
+    (void)powdem::validate(s.soft_material());
+}
+
+// The fields that define the compacted state: a --from-compacted file must match them all.
+// (w is absent: adhesion does not act during compaction, see experiment.hpp.)
+inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
+    return {{"experiment", s.experiment},         {"particles", s.particles},
+            {"initial_density", s.initial_density}, {"relative_density", s.relative_density},
+            {"seed", s.seed},                     {"youngs_modulus", s.youngs_modulus},
+            {"poisson_ratio", s.poisson_ratio},   {"yield_stress", s.yield_stress},
+            {"mass_density", s.mass_density},     {"radius", s.radius},
+            {"hard_fraction", s.hard_fraction},   {"hard_youngs_modulus", s.hard_modulus()},
+            {"friction", s.friction},             {"strain_rate", s.strain_rate},
+            {"gas_rate_factor", s.gas_rate_factor}, {"gas_density", s.gas_density},
+            {"mass_scaling", s.mass_scaling},     {"damping", s.damping},
+            {"time_step_safety", s.time_step_safety}, {"skin", s.skin}, {"max_overlap_ratio", s.max_overlap_ratio},
+            {"observe_every", s.observe_every},   {"adhesion_model", s.adhesion_model},
+            {"work_of_adhesion_is_zero", s.work_of_adhesion == 0}};
+}
+
+// Every physical input (a resumed run must match all of them).
+inline nlohmann::ordered_json physics_inputs(const Scene& s) {
+    nlohmann::ordered_json j = compaction_inputs(s);
+    j["unloading"] = s.unloading;
+    j["work_of_adhesion"] = s.work_of_adhesion;
+    j["final_rate_factor"] = s.final_rate_factor;
+    j["max_steps"] = s.max_steps;
+    j["checkpoint_every"] = s.checkpoint_every;  // a checkpoint rebuilds the neighbour list: part of the trajectory
+    return j;
+}
+
+// Names the first field where two input records differ.
+inline std::string first_difference(const nlohmann::ordered_json& expected, const nlohmann::ordered_json& found) {
+    for (auto it = expected.begin(); it != expected.end(); ++it) {
+        if (!found.contains(it.key())) return it.key() + " (missing in the file)";
+        if (found[it.key()] != it.value()) {
+            return it.key() + " (file: " + found[it.key()].dump() + ", this run: " + it.value().dump() + ")";
+        }
+    }
+    return {};
+}
+
+}  // namespace powdem_compact
