@@ -76,6 +76,9 @@ PAIR_RE = (re.compile(r"^Pair\s*\|.*\|\s*([\d.]+)\s*$", re.M),
            re.compile(r"^Pair\s+time \(%\) = \S+ \(([\d.]+)\)", re.M))
 
 
+WARNED = []        # warnings already given once
+
+
 class RunError(RuntimeError):
     """A run that started and did not give a usable figure: the message says which and why."""
 
@@ -438,8 +441,10 @@ def parse_powdem_json(text, threads, where):
         raise RunError("%s: JSON output is not an object" % where)
     if "mean_pressure" not in data and "mean_pressure_pa" in data:
         # Seen in a development build of powdem_scene_bench; the agreed key is mean_pressure.
-        say("  warning: %s: JSON has mean_pressure_pa but not the agreed key mean_pressure; "
-            "using it" % where)
+        if not WARNED:
+            say("  warning: %s: JSON has mean_pressure_pa but not the agreed key mean_pressure; "
+                "using it (said once)" % where)
+            WARNED.append(where)
         data["mean_pressure"] = data["mean_pressure_pa"]
     missing = [k for k in POWDEM_KEYS if k not in data]
     if missing:
@@ -643,7 +648,7 @@ def write_report(args, runs, configs, codes, info, notes, started):
     lines.append("")
     if ratios:
         lines.append("Ratio of median us per particle-step, powdem / peer (below 1: powdem "
-                     "faster; speed-up = 1/ratio). The range is the ratio within each "
+                     "faster). The range is the ratio within each "
                      "repetition.")
         lines.append("")
         lines.append("| N | D | ranks/threads | powdem / LAMMPS | powdem / LIGGGHTS |")
@@ -653,8 +658,10 @@ def write_report(args, runs, configs, codes, info, notes, started):
             for peer in ("lammps", "liggghts"):
                 q = next((q for q in ratios if (q["N"], q["D"], q["ranks"], q["peer"]) ==
                           (n, density, ranks, peer)), None)
-                cells.append("%.3f (%.3f-%.3f), %.2fx faster" % (
-                    q["ratio"], q["rep_min"], q["rep_max"], 1 / q["ratio"]) if q else "-")
+                cells.append("%.3f (%.3f-%.3f): powdem %.2fx %s" % (
+                    q["ratio"], q["rep_min"], q["rep_max"],
+                    1 / q["ratio"] if q["ratio"] <= 1 else q["ratio"],
+                    "faster" if q["ratio"] <= 1 else "slower") if q else "-")
             if cells != ["-", "-"]:
                 lines.append("| %d | %.2f | %d | %s | %s |" % (n, density, ranks, *cells))
         lines.append("")
