@@ -35,6 +35,7 @@ import platform
 import re
 import shlex
 import shutil
+import signal
 import statistics
 import subprocess
 import sys
@@ -363,6 +364,19 @@ def prepare_states(args, peers, plan_only):
     running = []
     started = time.monotonic()
     failures = []
+    try:
+        wait_for_jobs(args, pending, running, parallel, started, failures)
+    finally:            # interrupted: leave no compression running
+        for _, proc in running:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    if failures:
+        raise RunError("; ".join(failures))
+    return states, len(jobs)
+
+
+def wait_for_jobs(args, pending, running, parallel, started, failures):
     while pending or running:
         while pending and len(running) < parallel:
             job = pending.pop(0)
@@ -400,9 +414,6 @@ def prepare_states(args, peers, plan_only):
             except RunError as e:
                 failures.append(str(e))
                 say("  FAILED " + str(e))
-    if failures:
-        raise RunError("; ".join(failures))
-    return states, len(jobs)
 
 
 # --------------------------------------------------------------------------------------------
@@ -814,6 +825,8 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    # SIGTERM as Ctrl-C, so that subprocess.run and the compressions kill the run in progress.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     try:
         sys.exit(main(sys.argv[1:]))
     except KeyboardInterrupt:
