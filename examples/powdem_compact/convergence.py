@@ -17,7 +17,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-KEYS = ["springback", "springback_eq18", "springback_over_eq18", "coordination_before_unloading", "contact_loss",
+KEYS = ["tensile_failure_pressure", "springback", "springback_eq18", "springback_over_eq18", "coordination_before_unloading", "contact_loss",
         "contact_radius_ratio_unloaded", "pf_over_p0", "cbar"]
 
 
@@ -37,6 +37,9 @@ def studies(quick):
         runs.append(("time_step_safety", f"dt{safety}", ["--particles", str(n), "--time-step-safety", str(safety)]))
     for seed in ([1] if quick else [1, 2, 3, 4]):
         runs.append(("seed", f"seed{seed}", ["--particles", str(n), "--seed", str(seed)]))
+        # The premise "adhesion does not act during compaction" against a compaction that feels w.
+        runs.append(("adhesion_during_compaction", f"adc_seed{seed}",
+                     ["--particles", str(n), "--seed", str(seed), "--adhesion-during-compaction"]))
     return runs
 
 
@@ -92,13 +95,14 @@ def main():
         w.writerows(rows)
     fmt = lambda v, f="{:.4g}": "-" if v is None else f.format(v)
     md = ["| study | run | N | D0 | rate 1/s | mass scaling | dt/dt_c | seed | e_u | e_u/e0u | Z0 | Delta Z | a/a0 | pf/p0 | "
-          "worst I | worst UFR | wall s |", "|" + "---|" * 17]
+          "pf kPa | worst I | worst UFR | wall s |", "|" + "---|" * 18]
     for r in rows:
         md.append(f"| {r['study']} | {r['run']} | {r['particles']} | {r['relative_density']:.2f} | {r['strain_rate']:g} | "
                   f"{r['mass_scaling']:g} | {r['time_step_safety']:g} | {r['seed']} | {fmt(r['springback'])} | "
                   f"{fmt(r['springback_over_eq18'], '{:.3f}')} | {fmt(r['coordination_before_unloading'], '{:.2f}')} | "
                   f"{fmt(r['contact_loss'], '{:.2f}')} | {fmt(r['contact_radius_ratio_unloaded'], '{:.3f}')} | "
-                  f"{fmt(r['pf_over_p0'], '{:.3g}')} | {fmt(r['worst_inertial_number'], '{:.2g}')} | "
+                  f"{fmt(r['pf_over_p0'], '{:.3g}')} | {fmt(r['tensile_failure_pressure'] / 1e3, '{:.1f}')} | "
+                  f"{fmt(r['worst_inertial_number'], '{:.2g}')} | "
                   f"{fmt(r['worst_unbalanced_force_ratio'], '{:.2g}')} | {r['wall_time']:.1f} |")
     (out / "convergence.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))

@@ -15,7 +15,9 @@
 // die) have their branch restarted with w (ElasticPlasticAdhesive::restart_unloading_branch), so
 // every contact unloads with the scene's w. A compacted state saved at D0 (--save-compacted) is
 // thus the same for every w, and a run started from it (--from-compacted) is bit for bit the run
-// that compacted itself.
+// that compacted itself. --adhesion-during-compaction lets the contacts that unload locally during
+// compaction feel w as well (then a compacted state serves only its own w); docs/validation.md
+// measures what the premise changes.
 //
 // Checkpoints (--checkpoint-every) hold the simulation state and this driver's state (rows, marks,
 // the stop criteria's trackers) as JSON, whose doubles round-trip exactly. Capturing a state forces
@@ -224,7 +226,7 @@ private:
         // failed in 20 seeds at D = 0.35, examples/compaction).
         request.attempts_per_particle = 10'000'000;
         const auto packing = powdem::random_loose_packing(request);
-        sim_ = make_sim(false, packing.cell, packing.positions, packing.radii, packing.species);
+        sim_ = make_sim(s_.adhesion_during_compaction, packing.cell, packing.positions, packing.radii, packing.species);
         d_ = Driver{};
         d_.initial_cell = to_array(sim_->cell().matrix());
         d_.stage = (s_.gas_rate_factor != 1 && s_.gas_density > s_.initial_density) ? gas : compaction;
@@ -252,7 +254,7 @@ private:
                                             "' belongs to another scene: " + diff);
         }
         d_ = nlohmann::json::parse(ck.sections.get("powdem-compact.driver")).template get<Driver>();
-        sim_ = sim_from_state(d_.stage >= unloading, ck.state);
+        sim_ = sim_from_state(d_.stage >= unloading || s_.adhesion_during_compaction, ck.state);
         stage_t0_ = Clock::now();
         if (!s_.quiet) {
             std::fprintf(stderr, "powdem-compact: resumed at step %llu, stage %s\n",
@@ -338,12 +340,17 @@ private:
             // pf is the most negative raw mean pressure; the stage ends once a pressure smoothed over
             // ~100 steps has passed its own minimum and recovered to half of it (the raw pressure
             // fluctuates by a few hundred Pa near P = 0, which must not pass for the failure).
+            // The unloading ends on the step that crosses P = 0, and with strong adhesion the snap
+            // cascade there overshoots to a tension of a few kPa that relaxes once the rate is slow:
+            // a minimum counts only below twice that starting tension, and pf only from there on
+            // (the sweep's 400-particle w = 5-50 runs otherwise stopped in the transient).
             // Without adhesion there may be no minimum: 90 % of the contacts lost or a 0.3 % volume
             // strain also end it.
             auto raw = tracker(d_.raw_minimum, 1);
             auto smooth = tracker(d_.smoothed_minimum, 100);
-            raw(sim);
+            smooth.threshold = 2 * std::max(0.0, -d_.pressure_unloaded);
             const bool passed = smooth(sim);
+            if (smooth.smoothed < -smooth.threshold) raw(sim);
             d_.raw_minimum = state_of(raw);
             d_.smoothed_minimum = state_of(smooth);
             if (raw.minimum_step == sim.step_count()) {

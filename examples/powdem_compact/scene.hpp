@@ -23,6 +23,9 @@ struct Scene {
     std::string experiment = "isostatic";       // isostatic | closed-die
     std::string unloading = "proportional";     // closed die: proportional (Eq. 22) | non-proportional (Eq. 23)
     std::string adhesion_model = "paper";       // paper | displacement-consistent (model.md section 3 (i))
+    // Off: the compaction runs without adhesion (the premise that lets one compaction serve every
+    // w; see experiment.hpp). On: contacts unloading locally during compaction feel w too.
+    bool adhesion_during_compaction = false;
     std::size_t particles = 400;
     double initial_density = 0.35;              // random loose packing
     double relative_density = 0.80;             // D0
@@ -97,6 +100,9 @@ inline void add_scene_options(CLI::App& app, Scene& s) {
                    "paper (Eq. 9-13 as published) | displacement-consistent (model.md section 3 (i))")
         ->check(CLI::IsMember({"paper", "displacement-consistent"}))
         ->capture_default_str();
+    app.add_flag("--adhesion-during-compaction", s.adhesion_during_compaction,
+                 "contacts that unload locally during compaction feel w too (default: adhesion acts from D0 on, so one "
+                 "compacted state serves every w; docs/validation.md measures the difference)");
     app.add_option("--particles", s.particles, "number of particles")
         ->check(CLI::Range(std::size_t{20}, std::size_t{2'000'000}))
         ->capture_default_str();
@@ -209,7 +215,10 @@ inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
             {"mass_scaling", s.mass_scaling},     {"damping", s.damping},
             {"time_step_safety", s.time_step_safety}, {"skin", s.skin}, {"max_overlap_ratio", s.max_overlap_ratio},
             {"observe_every", s.observe_every},   {"adhesion_model", s.adhesion_model},
-            {"work_of_adhesion_is_zero", s.work_of_adhesion == 0}};
+            {"work_of_adhesion_is_zero", s.work_of_adhesion == 0},
+            {"adhesion_during_compaction", s.adhesion_during_compaction},
+            // With adhesion during compaction the compacted state depends on w itself.
+            {"compaction_work_of_adhesion", s.adhesion_during_compaction ? s.work_of_adhesion : 0.0}};
 }
 
 // Every physical input (a resumed run must match all of them).
