@@ -5,6 +5,7 @@
     powdem-sweep run     --exe build/bin/powdem-compact --out sweep   # plan, GNU parallel, collect, plot
     powdem-sweep collect --out sweep                                  # summaries -> sweep/sweep.csv
     powdem-sweep plot    --out sweep                                  # sweep.csv -> sweep/figures/*.png
+    powdem-sweep report  --out sweep                                  # sweep.csv -> sweep/report.md (tables)
 
 The sweep (--set paper, the default): the paper's Table 1 material sets (Fig. 3 material; E = 1200 GPa;
 R = 15 um) at D0 = 0.70, 0.75, ..., 0.95 and w = 0.01 ... 50 J/m^2, isostatic; closed die with both
@@ -326,9 +327,65 @@ def plot(args):
     print(f"powdem-sweep: figures in {figs}")
 
 
+def report(args):
+    """Markdown tables of sweep.csv (docs/validation.md quotes them)."""
+    out = Path(args.out)
+    with open(out / "sweep.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    num = lambda r, k: float(r[k]) if r.get(k) not in (None, "") else float("nan")
+    f3 = lambda v, p=3: "-" if not math.isfinite(v) else f"{v:.{p}g}"
+    lines = ["### Isostatic, by material set and D0 (w = 0.5 J/m^2)", "",
+             "| set | D0 | e_u | e_u/e0u | Eq. 21/Eq. 18 | c-bar | Z0 | Delta Z | a/a0 | Eq. 20 | pf/p0 | wall s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    iso = [r for r in rows if r["experiment"] == "isostatic" and num(r, "hard_fraction") == 0]
+    for r in sorted(iso, key=lambda r: (r["material"], num(r, "relative_density_initial"), num(r, "work_of_adhesion"))):
+        if num(r, "work_of_adhesion") != 0.5:
+            continue
+        e18 = num(r, "springback_eq18")
+        lines.append(f"| {r['material']} | {num(r, 'relative_density_initial'):.2f} | {f3(num(r, 'springback'), 4)} | "
+                     f"{f3(num(r, 'springback_over_eq18'))} | {f3(num(r, 'springback_eq21') / e18)} | {f3(num(r, 'cbar'))} | "
+                     f"{f3(num(r, 'coordination_before_unloading'))} | {f3(num(r, 'contact_loss'))} | "
+                     f"{f3(num(r, 'contact_radius_ratio_unloaded'))} | {f3(num(r, 'contact_radius_ratio_eq20'))} | "
+                     f"{f3(num(r, 'pf_over_p0'))} | {num(r, 'wall_time'):.0f} |")
+    lines += ["", "### Isostatic, Fig. 3 material at D0 = 0.80, by work of adhesion", "",
+              "| w J/m^2 | c-bar | e_u/e0u | Eq. 21/Eq. 18 | Delta Z | a/a0 | Eq. 20 | pf/p0 |", "|---|---|---|---|---|---|---|---|"]
+    for r in sorted(iso, key=lambda r: num(r, "work_of_adhesion")):
+        if r["material"] != "fig3" or abs(num(r, "relative_density_initial") - 0.80) > 0.01:
+            continue
+        e18 = num(r, "springback_eq18")
+        lines.append(f"| {num(r, 'work_of_adhesion'):g} | {f3(num(r, 'cbar'))} | {f3(num(r, 'springback_over_eq18'))} | "
+                     f"{f3(num(r, 'springback_eq21') / e18)} | {f3(num(r, 'contact_loss'))} | "
+                     f"{f3(num(r, 'contact_radius_ratio_unloaded'))} | {f3(num(r, 'contact_radius_ratio_eq20'))} | "
+                     f"{f3(num(r, 'pf_over_p0'))} |")
+    die = [r for r in rows if r["experiment"] == "closed-die"]
+    if die:
+        lines += ["", "### Closed die (Fig. 3 material, w = 0.5 J/m^2)", "",
+                  "| D0 | unloading | axial | transverse | axial/transverse | e_u (bulk) | Delta Z |", "|---|---|---|---|---|---|---|"]
+        for r in sorted(die, key=lambda r: (num(r, "relative_density_initial"), r["unloading"])):
+            lines.append(f"| {num(r, 'relative_density_initial'):.2f} | {r['unloading']} | {f3(num(r, 'springback_axial'))} | "
+                         f"{f3(num(r, 'springback_transverse'))} | {f3(num(r, 'springback_axial_over_transverse'))} | "
+                         f"{f3(num(r, 'springback'))} | {f3(num(r, 'contact_loss'))} |")
+    comp = [r for r in rows if r["experiment"] == "isostatic" and num(r, "hard_fraction") > 0]
+    if comp:
+        lines += ["", "### Composites (hard particles 10 x E, w = 0.5 J/m^2)", "",
+                  "| D0 | f2 | Phi2 | e_u | e_u / homogeneous | pf/p0 | pf / homogeneous |", "|---|---|---|---|---|---|---|"]
+        for r in sorted(comp, key=lambda r: (num(r, "relative_density_initial"), num(r, "hard_fraction"))):
+            ref = [h for h in iso if h["material"] == "fig3" and num(h, "work_of_adhesion") == 0.5
+                   and abs(num(h, "relative_density_initial") - num(r, "relative_density_initial")) < 0.01]
+            e0 = num(ref[0], "springback") if ref else float("nan")
+            p0 = num(ref[0], "tensile_failure_pressure") if ref else float("nan")
+            lines.append(f"| {num(r, 'relative_density_initial'):.2f} | {num(r, 'hard_fraction'):g} | "
+                         f"{f3(num(r, 'hard_volume_fraction_phi2'))} | {f3(num(r, 'springback'))} | {f3(num(r, 'springback') / e0)} | "
+                         f"{f3(num(r, 'pf_over_p0'))} | {f3(num(r, 'tensile_failure_pressure') / p0)} |")
+    total = sum(num(r, "wall_time") for r in rows)
+    lines += ["", f"{len(rows)} runs, {total / 60:.1f} min of summed run wall time."]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("command", choices=["plan", "run", "collect", "plot"])
+    p.add_argument("command", choices=["plan", "run", "collect", "plot", "report"])
     p.add_argument("--exe", default="build/bin/powdem-compact", help="powdem-compact executable")
     p.add_argument("--out", default="sweep", help="sweep folder")
     p.add_argument("--set", choices=["paper", "quick"], default="paper")
@@ -357,6 +414,8 @@ def main():
         collect(args)
     if args.command in ("run", "plot"):
         plot(args)
+    if args.command in ("run", "report"):
+        report(args)
     if args.command == "run" and failed:
         sys.exit(f"powdem-sweep: {failed} job(s) failed (their .log files are in {Path(args.out) / 'runs'})")
 
