@@ -216,6 +216,8 @@ def case_bad_input(a):
     cases.append((["--stop-after", "100"], "checkpoint-every"))
     cases.append((["--resume"], "checkpoint"))
     cases.append((["--from-compacted", str(a.dir / "missing.ckpt")], "from-compacted"))
+    cases.append((["--precision", "float", "--friction", "0"], "precision"))
+    cases.append((["--precision", "half"], "precision"))
     for options, name in cases:
         r = subprocess.run([a.exe, "--out", str(a.dir / "out"), *options], capture_output=True, text=True)
         check(r.returncode == 2 and name in (r.stderr + r.stdout), f"{' '.join(options)}: exit 2 naming '{name}'")
@@ -225,6 +227,30 @@ def case_bad_input(a):
     out = a.dir / "override"
     run(a.exe, out, "--scene", str(scene), "--particles", "150", "--no-plot")
     check(summary(out)["inputs"]["particles"] == 150, "the command line overrides the scene file")
+
+
+def case_float(a):
+    # --precision float: the same experiment on powdem's laws and Simulation in float. The default
+    # taper (0.01 x the rate) moves the cell by |L| dt ~ 4e-8 per step, below float's resolution:
+    # the run must stop with an error naming the remedy, not hang at P > 0.
+    r = run(a.exe, a.dir / "taper", "--precision", "float", "--no-plot", expect=1)
+    check("final-rate-factor" in r.stderr and "precision" in r.stderr, "float at the default taper: exit 1 naming the remedy")
+    ref, single = a.dir / "double", a.dir / "float"
+    run(a.exe, ref, "--final-rate-factor", "1", "--no-plot")
+    run(a.exe, single, "--final-rate-factor", "1", "--precision", "float", "--no-plot")
+    jd, jf = summary(ref), summary(single)
+    check("in float" in jf["law"] and jf["inputs"]["precision"] == "float", "the float run says so in law and inputs")
+    check_unloading_physics(jf)
+    check(jf["tensile_failure_pressure"] > 0, f"float: pf = {jf['tensile_failure_pressure']:.4g} Pa > 0")
+    # The float run starts from the double run's packing (rounded) and its trajectory diverges from
+    # the double one as any perturbation does in a packing: its springback differs by trajectory
+    # scatter, measured at 0.2-0.3 % at 400 particles and below the seed-to-seed scatter (~1 % at
+    # 400 particles, ~2 % at 150 by 1/sqrt(N)). 5 % is about twice that scatter at this size; a
+    # float run whose cell loses increments (the error case above) is off by far more.
+    rel = abs(jf["springback"] / jd["springback"] - 1)
+    check(rel < 0.05, f"float springback {jf['springback']:.5g} within 5 % of double {jd['springback']:.5g} ({100 * rel:.2f} %)")
+    # The compaction stops at the first step with D >= D0: one step's overshoot is 3 |L| dt ~ 1e-5.
+    check(abs(jf["relative_density_initial"] - jd["relative_density_initial"]) < 1e-4, "both compacted to the same D0")
 
 
 def case_sweep(a):
@@ -262,7 +288,8 @@ def main():
     cases = {"isostatic": case_isostatic, "closed_die_proportional": lambda a: case_closed_die(a, "proportional"),
              "closed_die_non_proportional": lambda a: case_closed_die(a, "non-proportional"), "composite": case_composite,
              "cohesionless": case_cohesionless, "elastic": case_elastic, "resume": case_resume,
-             "compacted_reuse": case_compacted_reuse, "bad_input": case_bad_input, "sweep": case_sweep}
+             "compacted_reuse": case_compacted_reuse, "bad_input": case_bad_input, "sweep": case_sweep,
+             "float": case_float}
     cases[a.case](a)
     if failures:
         sys.exit(f"{len(failures)} check(s) failed")

@@ -36,6 +36,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -131,9 +132,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Driver, stage, stage_steps, stage_wall, wall_
                                    detached_unloaded, cell_unloaded, stress_unloaded, raw_minimum, smoothed_minimum,
                                    d_at_pf, z_at_pf, tension_end, worst_compaction, worst_unloading, worst_tapered)
 
-inline std::array<double, 9> to_array(const powdem::Matrix3<double>& m) {
+template <class T>
+std::array<double, 9> to_array(const powdem::Matrix3<T>& m) {
     std::array<double, 9> a{};
-    for (int k = 0; k < 9; ++k) a[std::size_t(k)] = m(k / 3, k % 3);
+    for (int k = 0; k < 9; ++k) a[std::size_t(k)] = double(m(k / 3, k % 3));
     return a;
 }
 inline powdem::Matrix3<double> to_matrix(const std::array<double, 9>& a) {
@@ -142,29 +144,39 @@ inline powdem::Matrix3<double> to_matrix(const std::array<double, 9>& a) {
     return m;
 }
 
+template <class T>
+powdem::Material<T> material_as(const powdem::Material<double>& m) {
+    return {T(m.youngs_modulus), T(m.poisson_ratio), T(m.yield_stress), T(m.mass_density), T(m.work_of_adhesion)};
+}
+
 // Thrown when --stop-after ends a run at a checkpoint (exit code 4: not a failure).
 struct StoppedForResume {
     std::uint64_t step;
 };
 
+// The simulation runs in Model::scalar_type (--precision: float or double); the scene, the
+// packing, the driver's records, the observations and the summary stay double (observations
+// cast). The packing is drawn in double and rounded, so a float run starts from the double run's
+// packing to within float rounding.
 template <class Model>
 class Experiment {
 public:
-    using Sim = powdem::Simulation<Model, powdem::LocalDamping<double>>;
+    using T = typename Model::scalar_type;
+    using Sim = powdem::Simulation<Model, powdem::LocalDamping<T>>;
     using State = typename Sim::State;
 
     Experiment(const Scene& scene, Model model, std::string law) : s_(scene), model_(std::move(model)), law_(std::move(law)) {
         validate_scene(s_);
-        std::vector<powdem::Material<double>> materials{s_.soft_material()};
-        if (s_.hard_fraction > 0) materials.push_back(s_.hard_material());
-        species_ = std::make_unique<powdem::SpeciesTable<double>>(materials);
+        std::vector<powdem::Material<T>> materials{material_as<T>(s_.soft_material())};
+        if (s_.hard_fraction > 0) materials.push_back(material_as<T>(s_.hard_material()));
+        species_ = std::make_unique<powdem::SpeciesTable<T>>(materials);
         for (auto& m : materials) m.work_of_adhesion = 0;
-        species_no_adhesion_ = std::make_unique<powdem::SpeciesTable<double>>(materials);
-        settings_.mass_scaling = s_.mass_scaling;
-        settings_.time_step_safety = s_.time_step_safety;
-        settings_.skin_ratio = s_.skin;
-        settings_.max_overlap_ratio = s_.max_overlap_ratio;
-        pair_ = species_->checked_pair(0, 0, s_.radius, s_.radius);
+        species_no_adhesion_ = std::make_unique<powdem::SpeciesTable<T>>(materials);
+        settings_.mass_scaling = T(s_.mass_scaling);
+        settings_.time_step_safety = T(s_.time_step_safety);
+        settings_.skin_ratio = T(s_.skin);
+        settings_.max_overlap_ratio = T(s_.max_overlap_ratio);
+        pair_ = species_->checked_pair(0, 0, T(s_.radius), T(s_.radius));
     }
 
     [[nodiscard]] const char* current_stage() const { return stage_name(d_.stage); }
@@ -200,14 +212,14 @@ public:
 
 private:
     // ---- construction ------------------------------------------------------------------------
-    std::unique_ptr<Sim> make_sim(bool adhesion, const powdem::PeriodicCell<double>& cell,
-                                  std::span<const powdem::Vector3<double>> x, std::span<const double> r,
+    std::unique_ptr<Sim> make_sim(bool adhesion, const powdem::PeriodicCell<T>& cell,
+                                  std::span<const powdem::Vector3<T>> x, std::span<const T> r,
                                   std::span<const std::uint32_t> species) const {
         return std::make_unique<Sim>(model_, adhesion ? *species_ : *species_no_adhesion_, cell, x, r, species,
-                                     powdem::LocalDamping<double>(s_.damping), settings_);
+                                     powdem::LocalDamping<T>(T(s_.damping)), settings_);
     }
     std::unique_ptr<Sim> sim_from_state(bool adhesion, const State& st) const {
-        auto sim = make_sim(adhesion, powdem::PeriodicCell<double>(st.cell_matrix), st.particles.position,
+        auto sim = make_sim(adhesion, powdem::PeriodicCell<T>(st.cell_matrix), st.particles.position,
                             st.particles.radius, st.particles.species);
         sim->restore_state(st);
         return sim;
@@ -224,7 +236,16 @@ private:
         // failed in 20 seeds at D = 0.35, examples/compaction).
         request.attempts_per_particle = 10'000'000;
         const auto packing = powdem::random_loose_packing(request);
-        sim_ = make_sim(false, packing.cell, packing.positions, packing.radii, packing.species);
+        if constexpr (std::is_same_v<T, double>) {
+            sim_ = make_sim(false, packing.cell, packing.positions, packing.radii, packing.species);
+        } else {
+            std::vector<powdem::Vector3<T>> x;
+            std::vector<T> r;
+            x.reserve(packing.positions.size());
+            for (const auto& p : packing.positions) x.push_back(p.template cast<T>());
+            for (const double v : packing.radii) r.push_back(T(v));
+            sim_ = make_sim(false, powdem::PeriodicCell<T>(packing.cell.matrix().template cast<T>()), x, r, packing.species);
+        }
         d_ = Driver{};
         d_.initial_cell = to_array(sim_->cell().matrix());
         d_.stage = (s_.gas_rate_factor != 1 && s_.gas_density > s_.initial_density) ? gas : compaction;
@@ -278,42 +299,42 @@ private:
         d_.stage_steps = 0;
         d_.stage_wall = 0;
         stage_t0_ = Clock::now();
-        d_.current = StageReport{stage_name(d_.stage), rate_now(), 0, 0, sim_->relative_density(), 0, 0, 0, 0};
-        d_.stage_start_volume = sim_->cell().volume();
+        d_.current = StageReport{stage_name(d_.stage), rate_now(), 0, 0, double(sim_->relative_density()), 0, 0, 0, 0};
+        d_.stage_start_volume = double(sim_->cell().volume());
     }
 
     double rate_now() {
         const bool phase = d_.axial_phase;  // reading the rate must not advance Eq. 23's phase
-        const powdem::Matrix3<double> l = controller();
+        const powdem::Matrix3<T> l = controller();
         d_.axial_phase = phase;
-        const double big = l.diagonal().cwiseAbs().maxCoeff();
+        const double big = double(l.diagonal().cwiseAbs().maxCoeff());
         return l.diagonal().sum() < 0 ? -big : big;
     }
 
     double taper() const {  // the unloading's rate fraction
-        const double f = sim_->mean_pressure() / (0.1 * d_.pressure_d0);
+        const double f = double(sim_->mean_pressure()) / (0.1 * d_.pressure_d0);
         return std::clamp(f, s_.final_rate_factor, 1.0);
     }
 
     // The velocity gradient of the current stage (model.md section 8).
-    powdem::Matrix3<double> controller() {
+    powdem::Matrix3<T> controller() {
         const double rate = s_.strain_rate;
         switch (d_.stage) {
         case gas:
-            return (s_.closed_die() ? powdem::closed_die(-rate * s_.gas_rate_factor)
-                                    : powdem::isostatic(-rate * s_.gas_rate_factor))(*sim_);
-        case compaction: return (s_.closed_die() ? powdem::closed_die(-rate) : powdem::isostatic(-rate))(*sim_);
+            return (s_.closed_die() ? powdem::closed_die(T(-rate * s_.gas_rate_factor))
+                                    : powdem::isostatic(T(-rate * s_.gas_rate_factor)))(*sim_);
+        case compaction: return (s_.closed_die() ? powdem::closed_die(T(-rate)) : powdem::isostatic(T(-rate)))(*sim_);
         case unloading: {
-            const double e0 = rate * taper();
+            const T e0 = T(rate * taper());
             if (!s_.closed_die()) return powdem::isostatic(e0)(*sim_);
-            if (s_.unloading == "proportional") return powdem::ProportionalUnloading<double>(e0)(*sim_);  // Eq. 22
-            powdem::NonProportionalUnloading<double> eq23(e0);                                       // Eq. 23
+            if (s_.unloading == "proportional") return powdem::ProportionalUnloading<T>(e0)(*sim_);  // Eq. 22
+            powdem::NonProportionalUnloading<T> eq23(e0);                                       // Eq. 23
             eq23.axial_phase = d_.axial_phase;
-            const powdem::Matrix3<double> l = eq23(*sim_);
+            const powdem::Matrix3<T> l = eq23(*sim_);
             d_.axial_phase = eq23.axial_phase;
             return l;
         }
-        default: return powdem::isostatic(rate * s_.final_rate_factor)(*sim_);
+        default: return powdem::isostatic(T(rate * s_.final_rate_factor))(*sim_);
         }
     }
 
@@ -333,7 +354,7 @@ private:
         switch (d_.stage) {
         case gas: return powdem::ReachRelativeDensity<double>(s_.gas_density)(sim);
         case compaction: return powdem::ReachRelativeDensity<double>(s_.relative_density)(sim);
-        case unloading: return powdem::ReachZeroStress<double>{}(sim);
+        case unloading: return powdem::ReachZeroStress<T>{}(sim);
         default: {
             // pf is the most negative raw mean pressure; the stage ends once a pressure smoothed over
             // ~100 steps has passed its own minimum and recovered to half of it (the raw pressure
@@ -347,12 +368,12 @@ private:
             d_.raw_minimum = state_of(raw);
             d_.smoothed_minimum = state_of(smooth);
             if (raw.minimum_step == sim.step_count()) {
-                d_.d_at_pf = sim.relative_density();
-                d_.z_at_pf = sim.coordination();
+                d_.d_at_pf = double(sim.relative_density());
+                d_.z_at_pf = double(sim.coordination());
             }
             if (passed) d_.tension_end = "the pressure passed its minimum";
             else if (sim.coordination() <= 0.1 * d_.z_unloaded) d_.tension_end = "90 % of the contacts were lost";
-            else if (std::log(sim.cell().volume() / d_.volume_unloaded) > 0.003) d_.tension_end = "0.3 % volume strain reached";
+            else if (std::log(double(sim.cell().volume()) / d_.volume_unloaded) > 0.003) d_.tension_end = "0.3 % volume strain reached";
             return !d_.tension_end.empty();
         }
         }
@@ -394,7 +415,9 @@ private:
                 throw std::runtime_error(std::string("stage '") + stage_name(d_.stage) + "' did not finish within --max-steps = " +
                                          std::to_string(s_.max_steps) + " steps");
             }
-            sim_->set_velocity_gradient(controller());
+            const powdem::Matrix3<T> l = controller();
+            require_resolvable_increment(l);
+            sim_->set_velocity_gradient(l);
             sim_->step();
             ++d_.stage_steps;
             const bool stop = stop_now();
@@ -411,15 +434,35 @@ private:
         end_stage();
     }
 
+    // The cell moves by H += (L dt) H in T (PeriodicCell::apply_displacement_gradient): an
+    // increment below half an ulp of H is rounded away and the cell stops, so a float run at the
+    // default taper (|L| dt ~ 4e-8 < eps/2 = 6e-8) would never reach zero pressure. Each step's
+    // increment is rounded by up to eps/2 relative to H, i.e. eps / (2 |L| dt) relative to itself,
+    // and this rounding has a systematic part (the same fraction of an ulp step after step): below
+    // 10 eps per step it exceeds 5 % of the imposed rate, and the run stops with an error instead.
+    void require_resolvable_increment(const powdem::Matrix3<T>& l) const {
+        const double increment = double(l.cwiseAbs().maxCoeff()) * double(sim_->time_step());
+        const double floor = 10 * double(std::numeric_limits<T>::epsilon());
+        if (increment > 0 && increment < floor) {
+            char message[400];
+            std::snprintf(message, sizeof message,
+                          "stage '%s': the strain increment per step |L| dt = %.3g is below 10 x the epsilon of --precision "
+                          "%s (%.3g): the cell would deform at the wrong rate or not at all. Raise --final-rate-factor or "
+                          "--strain-rate, or run --precision double",
+                          stage_name(d_.stage), increment, s_.precision.c_str(), floor);
+            throw std::runtime_error(message);
+        }
+    }
+
     void end_stage() {
         progress(true);
         StageReport& rep = d_.current;
         rep.steps = d_.stage_steps;
-        rep.rate_end = sim_->velocity_gradient().diagonal().cwiseAbs().maxCoeff() *
+        rep.rate_end = double(sim_->velocity_gradient().diagonal().cwiseAbs().maxCoeff()) *
                        (sim_->velocity_gradient().trace() < 0 ? -1 : 1);
-        rep.d_end = sim_->relative_density();
-        rep.p_end = sim_->mean_pressure();
-        rep.z_end = sim_->coordination();
+        rep.d_end = double(sim_->relative_density());
+        rep.p_end = double(sim_->mean_pressure());
+        rep.z_end = double(sim_->coordination());
         rep.wall = d_.stage_wall + seconds_since(stage_t0_);
         d_.stages.push_back(rep);
         switch (d_.stage) {
@@ -442,13 +485,13 @@ private:
         }
         case unloading: {
             const auto st = powdem::packing_statistics(*sim_);
-            d_.volume_unloaded = sim_->cell().volume();
-            d_.d_unloaded = sim_->relative_density();
-            d_.z_unloaded = st.coordination;
-            d_.radius_ratio_unloaded = st.mean_radius_ratio;
+            d_.volume_unloaded = double(sim_->cell().volume());
+            d_.d_unloaded = double(sim_->relative_density());
+            d_.z_unloaded = double(st.coordination);
+            d_.radius_ratio_unloaded = double(st.mean_radius_ratio);
             d_.soft_contacts_unloaded = st.soft_contacts;
             d_.detached_unloaded = st.detached_pairs;
-            d_.pressure_unloaded = sim_->mean_pressure();
+            d_.pressure_unloaded = double(sim_->mean_pressure());
             d_.cell_unloaded = to_array(sim_->cell().matrix());
             d_.stress_unloaded = d_.rows.back().stress;
             d_.stage = s_.closed_die() ? done : tension;
@@ -465,7 +508,7 @@ private:
         // Contacts that unloaded locally during compaction began their branch with w = 0: restart
         // it with the pair's w (c, snap, re-touch), so that every contact unloads with the scene's w.
         std::size_t restarted = 0;
-        if constexpr (requires(const typename Model::normal_law& law, const powdem::PairProperties<double>& pair,
+        if constexpr (requires(const typename Model::normal_law& law, const powdem::PairProperties<T>& pair,
                                typename Model::history_type& h) { law.restart_unloading_branch(pair, h.normal); }) {
             for (std::size_t p = 0; p < state.pairs.size(); ++p) {
                 const auto [i, j] = state.pairs[p];
@@ -479,14 +522,14 @@ private:
         }
         sim_ = sim_from_state(true, state);
         const auto st = powdem::packing_statistics(*sim_);
-        d_.d0 = sim_->relative_density();
-        d_.volume_d0 = sim_->cell().volume();
-        d_.pressure_d0 = sim_->mean_pressure();
-        d_.z0 = st.coordination;
-        d_.cbar = st.mean_adhesion_parameter;
+        d_.d0 = double(sim_->relative_density());
+        d_.volume_d0 = double(sim_->cell().volume());
+        d_.pressure_d0 = double(sim_->mean_pressure());
+        d_.z0 = double(st.coordination);
+        d_.cbar = double(st.mean_adhesion_parameter);
         d_.soft_contacts_d0 = st.soft_contacts;
         d_.outside_model_d0 = st.outside_model;
-        d_.elastic_fraction_d0 = st.elastic_contact_fraction;
+        d_.elastic_fraction_d0 = double(st.elastic_contact_fraction);
         d_.cell_d0 = to_array(sim_->cell().matrix());
         d_.stress_d0 = d_.rows.back().stress;
         std::size_t unloading_contacts = 0;
@@ -516,18 +559,18 @@ private:
         double fraction = -1;
         if (d_.stage == gas || d_.stage == compaction) {
             const double target = d_.stage == gas ? s_.gas_density : s_.relative_density;
-            const double v_target = sim_->particles().solid_volume() / target;
-            fraction = std::log(d_.stage_start_volume / sim_->cell().volume()) / std::log(d_.stage_start_volume / v_target);
+            const double v_target = double(sim_->particles().solid_volume()) / target;
+            fraction = std::log(d_.stage_start_volume / double(sim_->cell().volume())) / std::log(d_.stage_start_volume / v_target);
         } else if (d_.stage == unloading && d_.pressure_d0 > 0) {
-            fraction = 1 - sim_->mean_pressure() / d_.pressure_d0;
+            fraction = 1 - double(sim_->mean_pressure()) / d_.pressure_d0;
         }
         char eta[32] = "?";
         if (fraction > 0.01 && fraction < 1) std::snprintf(eta, sizeof eta, "%.0f s", elapsed * (1 - fraction) / fraction);
         if (force) std::snprintf(eta, sizeof eta, "done");
         const double steps_per_s = since > 0 ? double(sim_->step_count() - last_step_) / since : 0.0;
         std::fprintf(stderr, "[%-10s] step %9llu  D %.4f  P %11.5g MPa  Z %5.2f  %7.0f steps/s  stage ETA %s\n",
-                     stage_name(d_.stage), static_cast<unsigned long long>(sim_->step_count()), sim_->relative_density(),
-                     sim_->mean_pressure() / 1e6, sim_->coordination(), steps_per_s, eta);
+                     stage_name(d_.stage), static_cast<unsigned long long>(sim_->step_count()), double(sim_->relative_density()),
+                     double(sim_->mean_pressure()) / 1e6, double(sim_->coordination()), steps_per_s, eta);
         last_progress_ = now;
         last_step_ = sim_->step_count();
     }
@@ -556,11 +599,12 @@ private:
 
     void finish() {
         const double wall = d_.wall_before + seconds_since(t_start_);
-        const double p0 = pair_.contact_pressure();  // 3 Sigma of the soft-soft pair
+        const double p0 = double(pair_.contact_pressure());  // 3 Sigma of the soft-soft pair
+        const double effective_modulus = double(pair_.effective_modulus);
         const double springback = std::log(d_.volume_unloaded / d_.volume_d0);
         const bool plastic = std::isfinite(p0);
-        const double e0u = plastic ? powdem::cohesionless_springback(p0, pair_.effective_modulus, s_.radius, d_.d0) : NAN;
-        const double e0u_small = plastic ? powdem::cohesionless_springback_small_strain(p0, pair_.effective_modulus, d_.d0) : NAN;
+        const double e0u = plastic ? powdem::cohesionless_springback(p0, effective_modulus, s_.radius, d_.d0) : NAN;
+        const double e0u_small = plastic ? powdem::cohesionless_springback_small_strain(p0, effective_modulus, d_.d0) : NAN;
         // Eq. 21 (NaN: no root of Eq. 20, or no plasticity)
         const double eu_adhesive = plastic ? powdem::adhesive_springback(e0u, d_.cbar).value_or(NAN) : NAN;
         const std::optional<double> x0 = powdem::zero_load_radius_ratio(d_.cbar);                                    // Eq. 20
@@ -595,7 +639,7 @@ private:
         j["half_plastic_density"] = d_.half_plastic_density >= 0 ? nlohmann::json(d_.half_plastic_density) : nlohmann::json(nullptr);
         j["compaction_pressure"] = d_.pressure_d0;
         j["contact_pressure_p0"] = number(p0);
-        j["effective_modulus"] = pair_.effective_modulus;
+        j["effective_modulus"] = effective_modulus;
         j["hard_fraction"] = s_.hard_fraction;
         j["hard_volume_fraction_phi2"] = s_.hard_fraction * d_.d0;
         if (s_.closed_die()) {
@@ -631,7 +675,8 @@ private:
         j["performance"] = {{"wall_time", wall},
                             {"steps", steps},
                             {"us_per_particle_step", wall * 1e6 / (double(std::max<std::uint64_t>(steps, 1)) * double(s_.particles))},
-                            {"threads", s_.threads}};
+                            {"threads", s_.threads},
+                            {"precision", s_.precision}};
 
         write_history(out_ / "history.csv", d_.rows);
         {
@@ -676,9 +721,9 @@ private:
     Scene s_;
     Model model_;
     std::string law_;
-    std::unique_ptr<powdem::SpeciesTable<double>> species_, species_no_adhesion_;
-    powdem::SimulationSettings<double> settings_;
-    powdem::PairProperties<double> pair_{};
+    std::unique_ptr<powdem::SpeciesTable<T>> species_, species_no_adhesion_;
+    powdem::SimulationSettings<T> settings_;
+    powdem::PairProperties<T> pair_{};
     std::unique_ptr<Sim> sim_;
     Driver d_;
     fs::path out_, checkpoint_file_;

@@ -115,6 +115,16 @@ void dispatch_normal(const Scene& s, Tangential t, const std::string& tangential
 }
 
 void dispatch(const Scene& s) {
+    if (s.precision == "float") {
+        // Only the full law in float (validate_scene rejects the other scenes): eight laws in two
+        // precisions would double the compile time of this file for a benchmark knob.
+        using namespace powdem;
+        char name[160];
+        std::snprintf(name, sizeof name,
+                      "ElasticPlasticAdhesive<paper> + CoulombFriction (Eq. 14, mu = %g), in float", s.friction);
+        run_with(s, ElasticPlasticAdhesive<float, AdhesionModel::paper>{}, CoulombFriction<float>{float(s.friction)}, name);
+        return;
+    }
     if (s.friction > 0) {
         char name[64];
         std::snprintf(name, sizeof name, "CoulombFriction (Eq. 14, mu = %g)", s.friction);

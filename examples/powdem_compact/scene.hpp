@@ -53,6 +53,9 @@ struct Scene {
     // anyway, model.md section 8, and the summary says so through D0).
     double max_overlap_ratio = 0.8;
     std::uint64_t max_steps = 50'000'000;       // per stage
+    // Scalar type of the simulation (laws, particles, cell): float is instantiated for the full law
+    // only (ElasticPlasticAdhesive<paper> + CoulombFriction), the scene's default law.
+    std::string precision = "double";           // double | float
     // ---- run control and output (not part of the physics) ---------------------------------------
     int threads = 1;
     std::string out = "powdem-compact-out";
@@ -156,6 +159,12 @@ inline void add_scene_options(CLI::App& app, Scene& s) {
     app.add_option("--max-steps", s.max_steps, "steps allowed per stage before the run stops with an error")
         ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()))
         ->capture_default_str();
+    app.add_option("--precision", s.precision,
+                   "scalar type of the simulation: double | float (float: only the full law, "
+                   "ElasticPlasticAdhesive<paper> + CoulombFriction, i.e. w > 0, mu > 0, plastic soft particles, "
+                   "--adhesion-model paper); observations and the summary are double either way")
+        ->check(CLI::IsMember({"double", "float"}))
+        ->capture_default_str();
     app.add_option("--threads", s.threads, "threads of the force loop (OpenMP builds)")->check(CLI::Range(1, 1024))->capture_default_str();
     app.add_option("--out", s.out, "output folder (created)")->capture_default_str();
     app.add_option("--checkpoint-every", s.checkpoint_every, "steps between checkpoints (<out>/checkpoint.ckpt; 0: none)")
@@ -192,6 +201,18 @@ inline void validate_scene(const Scene& s) {
     }
     if (s.stop_after > 0 && s.checkpoint_every == 0) fail("stop-after needs checkpoint-every > 0");
     if (s.resume && !s.from_compacted.empty()) fail("resume and from-compacted exclude each other");
+    if (s.precision == "float") {
+        // Compile time: float is instantiated for one law of the eight (powdem_compact.cpp).
+        const char* why = s.soft_is_elastic()              ? "yield-stress = inf (Hertz alone)"
+                          : s.work_of_adhesion == 0        ? "work-of-adhesion = 0 (no adhesion term)"
+                          : s.friction == 0                ? "friction = 0 (no tangential force)"
+                          : s.adhesion_model != "paper"    ? "adhesion-model = displacement-consistent"
+                                                           : nullptr;
+        if (why) {
+            fail(std::string("precision = float is built only for the full law (ElasticPlasticAdhesive<paper> + "
+                             "CoulombFriction); this scene has ") + why + ": use precision = double");
+        }
+    }
     (void)powdem::validate(s.soft_material());
 }
 
@@ -208,7 +229,7 @@ inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
             {"gas_rate_factor", s.gas_rate_factor}, {"gas_density", s.gas_density},
             {"mass_scaling", s.mass_scaling},     {"damping", s.damping},
             {"time_step_safety", s.time_step_safety}, {"skin", s.skin}, {"max_overlap_ratio", s.max_overlap_ratio},
-            {"observe_every", s.observe_every},   {"adhesion_model", s.adhesion_model},
+            {"observe_every", s.observe_every},   {"adhesion_model", s.adhesion_model}, {"precision", s.precision},
             {"work_of_adhesion_is_zero", s.work_of_adhesion == 0}};
 }
 
