@@ -68,3 +68,15 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
                    --out "${_scratch}/convergence_quick")
   set_tests_properties(powdem_compact_convergence_quick PROPERTIES LABELS "example;validation" TIMEOUT 900)
 endif()
+
+# The speed-accuracy study of benchmarks/speed_accuracy (issue 5) at tiny sizes (label validation):
+# its GNU parallel path, the CSV and PNGs, the reference's zero error against itself, the error
+# growing with the strain rate and a quasi-static cell in the stability map. Registered here
+# because benchmarks/ is not part of CTest; absent in a standalone build of this folder.
+set(_speed_accuracy "${CMAKE_CURRENT_SOURCE_DIR}/../../benchmarks/speed_accuracy/speed_accuracy.py")
+if((POWDEM_BUILD_TESTS OR BUILD_TESTING) AND EXISTS "${_speed_accuracy}")
+  add_test(NAME speed_accuracy_quick
+           COMMAND "${_compact_python}" "${_speed_accuracy}" --quick --jobs 1 --exe "${_exe}"
+                   --out "${_scratch}/speed_accuracy_quick")
+  set_tests_properties(speed_accuracy_quick PROPERTIES LABELS validation TIMEOUT 900)
+endif()
