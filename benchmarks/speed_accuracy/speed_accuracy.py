@@ -122,6 +122,8 @@ def job_line(exe, folder, options):
     """Skips a run with a summary or a recorded exit code (deterministic failures are not rerun)."""
     q = shlex.quote
     cmd = " ".join(q(c) for c in [exe, *options, "--quiet", "--no-plot", "--out", str(folder)])
+    if Path("/usr/bin/time").is_file():  # CPU seconds beside the wall time: the machine may be shared
+        cmd = f"/usr/bin/time -f '%U %S' -o {q(str(folder))}.time " + cmd
     return (f"test -f {q(str(folder / 'summary.json'))} || test -f {q(str(folder))}.rc || "
             f"{{ {cmd} > {q(str(folder))}.log 2>&1; echo $? > {q(str(folder))}.rc; }}")
 
@@ -149,6 +151,18 @@ def failure_of(out, label):
         return "did not finish within --max-steps", -1, stage.group(1) if stage else "?"
     last = text.strip().splitlines()[-1] if text.strip() else "no log"
     return last[:120], -1, stage.group(1) if stage else "?"
+
+
+def cpu_time(out, label):
+    """User + system seconds of the run (/usr/bin/time), None without it."""
+    t = out / "runs" / f"{label}.time"
+    if not t.is_file():
+        return None
+    try:
+        user, system = t.read_text().split()[-2:]
+        return float(user) + float(system)
+    except ValueError:
+        return None
 
 
 def rel(a, b):
@@ -182,11 +196,18 @@ def collect(out, runs):
                      "springback": j["springback"], "tensile_failure_pressure": pf, "pf_over_p0": j["pf_over_p0"],
                      "springback_error": rel(j["springback"], ref["springback"]),
                      "pf_error": rel(pf, ref["tensile_failure_pressure"]),
-                     "wall_time": j["performance"]["wall_time"], "steps": j["performance"]["steps"],
+                     "wall_time": j["performance"]["wall_time"], "cpu_time": cpu_time(out, label),
+                     "steps": j["performance"]["steps"],
                      "us_per_particle_step": j["performance"]["us_per_particle_step"],
                      "worst_inertial_number": worst(j, "inertial_number"),
                      "worst_unbalanced_force_ratio": worst(j, "unbalanced_force_ratio")})
     return ref, rows
+
+
+def cost(r):
+    """The time a run is charted at: its CPU seconds (on a shared machine the wall time measures the
+    other jobs too; a single-threaded run on an idle core takes its CPU time), else its wall time."""
+    return r["cpu_time"] if r.get("cpu_time") else r["wall_time"]
 
 
 def scatter(rows, key):
@@ -203,7 +224,7 @@ def recommend(rows, pf_bound):
     ok = [r for r in rows if not r["failed"] and r["series"] not in ("reference", "seed", "particles")
           and r["precision"] == "double" and r["springback_error"] <= TARGET_ERROR
           and (pf_bound is None or r["pf_error"] <= pf_bound)]
-    return min(ok, key=lambda r: r["wall_time"]) if ok else None
+    return min(ok, key=cost) if ok else None
 
 
 def classify(j):
@@ -227,7 +248,7 @@ def plot(out, rows, best, seed_sb, seed_pf, stab, quick):
     for ax, key, title, bound in ((axes[0], "springback_error", "springback $e_u$", seed_sb),
                                   (axes[1], "pf_error", "tensile failure pressure $p_f$", seed_pf)):
         for k, s in enumerate(series):
-            pts = sorted((r["wall_time"], max(r[key], floor), r["value"]) for r in rows
+            pts = sorted((cost(r), max(r[key], floor), r["value"]) for r in rows
                          if r["series"] == s and not r["failed"] and r[key] is not None)
             if not pts:
                 continue
@@ -244,11 +265,11 @@ def plot(out, rows, best, seed_sb, seed_pf, stab, quick):
         if bound:
             ax.axhline(bound, color="grey", ls=":", lw=1, label=f"seed scatter {100 * bound:.2g} %")
         if best is not None:
-            ax.plot([best["wall_time"]], [max(best[key], floor)], marker="o", ms=14, mfc="none", mec="red", mew=2,
+            ax.plot([cost(best)], [max(best[key], floor)], marker="o", ms=14, mfc="none", mec="red", mew=2,
                     ls="none", label=f"recommended: {best['run']}")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("wall time (s), 1 thread, shared 2-core machine")
+        ax.set_xlabel("CPU time of the 1-thread run (s) = wall time on an idle core")
         ax.set_ylabel("relative error against the reference")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
@@ -293,6 +314,7 @@ def main():
     p.add_argument("--out", default="speed_accuracy")
     p.add_argument("--jobs", type=int, default=1, help="parallel runs (default 1: a shared 2-core machine)")
     p.add_argument("--quick", action="store_true", help="tiny sizes: a smoke test of the script")
+    p.add_argument("--fresh", action="store_true", help="delete --out first (no reuse of earlier runs; the ctest)")
     a = p.parse_args()
     if a.jobs < 1:
         sys.exit(f"speed_accuracy.py: --jobs = {a.jobs} is outside the allowed range [1, inf)")
@@ -302,6 +324,8 @@ def main():
     if not exe.is_file():
         sys.exit(f"speed_accuracy.py: --exe '{a.exe}' is not a file (build the powdem-compact target)")
     out = Path(a.out).resolve()
+    if a.fresh:
+        shutil.rmtree(out, ignore_errors=True)
     (out / "runs").mkdir(parents=True, exist_ok=True)
     runs = study(a.quick)
     grid = stability_grid(a.quick)
@@ -335,7 +359,7 @@ def main():
 
     fields = ["series", "value", "run", "failed", "particles", "seed", "strain_rate", "mass_scaling", "time_step_safety",
               "damping", "skin", "final_rate_factor", "precision", "springback", "tensile_failure_pressure", "pf_over_p0",
-              "springback_error", "pf_error", "wall_time", "steps", "us_per_particle_step", "worst_inertial_number",
+              "springback_error", "pf_error", "wall_time", "cpu_time", "steps", "us_per_particle_step", "worst_inertial_number",
               "worst_unbalanced_force_ratio"]
     with open(out / "runs.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, restval="")
@@ -355,18 +379,18 @@ def main():
           f"wall {ref['performance']['wall_time']:.1f} s.",
           f"Seed-to-seed scatter (relative standard deviation over the seed series): springback {fmt(seed_sb and 100 * seed_sb)} %, "
           f"pf {fmt(seed_pf and 100 * seed_pf)} %.", "",
-          "| series | value | e_u | error e_u % | pf kPa | error pf % | wall s | steps | worst I | worst UFR |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+          "| series | value | e_u | error e_u % | pf kPa | error pf % | CPU s | wall s | steps | worst I | worst UFR |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["failed"]:
-            md.append(f"| {r['series']} | {r['value']} | failed: {r['failed']} | | | | | | | |")
+            md.append(f"| {r['series']} | {r['value']} | failed: {r['failed']} | | | | | | | | |")
             continue
         md.append(f"| {r['series']} | {r['value']} | {r['springback']:.5g} | {100 * r['springback_error']:.2f} | "
                   f"{r['tensile_failure_pressure'] / 1e3:.4g} | {fmt(r['pf_error'] and 100 * r['pf_error'], '{:.1f}')} | "
-                  f"{r['wall_time']:.1f} | {r['steps']} | {r['worst_inertial_number']:.2g} | "
+                  f"{fmt(r['cpu_time'], '{:.1f}')} | {r['wall_time']:.1f} | {r['steps']} | {r['worst_inertial_number']:.2g} | "
                   f"{r['worst_unbalanced_force_ratio']:.2g} |")
     md += ["", "Recommended (fastest 400-particle double run with springback error <= 1 % and pf error <= the pf seed "
-           "scatter): " + (f"{best['run']} ({best['wall_time']:.1f} s, e_u error {100 * best['springback_error']:.2f} %, "
+           "scatter): " + (f"{best['run']} ({cost(best):.1f} CPU s, e_u error {100 * best['springback_error']:.2f} %, "
                            f"pf error {100 * best['pf_error']:.1f} %)" if best else "none"), "",
            "| dt safety | mass scaling | class | worst I | worst UFR | cause |", "|---|---|---|---|---|---|"]
     for r in stab_rows:

@@ -76,7 +76,7 @@ endif()
 set(_speed_accuracy "${CMAKE_CURRENT_SOURCE_DIR}/../../benchmarks/speed_accuracy/speed_accuracy.py")
 if((POWDEM_BUILD_TESTS OR BUILD_TESTING) AND EXISTS "${_speed_accuracy}")
   add_test(NAME speed_accuracy_quick
-           COMMAND "${_compact_python}" "${_speed_accuracy}" --quick --jobs 1 --exe "${_exe}"
+           COMMAND "${_compact_python}" "${_speed_accuracy}" --quick --fresh --jobs 1 --exe "${_exe}"
                    --out "${_scratch}/speed_accuracy_quick")
   set_tests_properties(speed_accuracy_quick PROPERTIES LABELS validation TIMEOUT 900)
 endif()
