@@ -92,6 +92,10 @@ def study(quick):
         for v in values:
             extra = ["--seed", "1"] if option != "--seed" else []
             runs.append((series, v, f"{series}_{v:g}", base + [option, f"{v:g}"] + extra))
+    # The larger time step with slower rates: the candidates for the recommended setting.
+    for rate in ([] if quick else [100, 150, 200]):
+        runs.append(("rate_at_safety_0.4", rate, f"rate_at_safety_0.4_{rate:g}",
+                     base + ["--strain-rate", f"{rate:g}", "--time-step-safety", "0.4", "--seed", "1"]))
     for m in mass_at_slow:
         runs.append(("mass_scaling_at_rate_30", m, f"mass_scaling_at_rate_30_{m:g}",
                      base + ["--strain-rate", "30", "--mass-scaling", f"{m:g}", "--seed", "1"]))
@@ -219,12 +223,25 @@ def scatter(rows, key):
     return math.sqrt(sum((x - mean) ** 2 for x in v) / (len(v) - 1)) / abs(mean)
 
 
-def recommend(rows, pf_bound):
-    """The fastest 400-particle double run with springback error <= 1 % and pf error <= pf_bound."""
-    ok = [r for r in rows if not r["failed"] and r["series"] not in ("reference", "seed", "particles")
-          and r["precision"] == "double" and r["springback_error"] <= TARGET_ERROR
-          and (pf_bound is None or r["pf_error"] <= pf_bound)]
-    return min(ok, key=cost) if ok else None
+# A single-seed comparison moves by about +-0.5 % in springback when only the trajectory changes
+# (the time-step safety series at 300 1/s: 0.4-1.5 % around a trend of ~1 %), so a setting is
+# recommended for the 1 % target when its error is at most half of it.
+RECOMMEND_ERROR = TARGET_ERROR / 2
+# The recommendation is a strain rate, the knob whose error is systematic (the inertial number):
+# a rate qualifies when every run at it with the defaults otherwise and a time-step safety of at
+# most 0.4 (at least two runs: one could land near the reference by chance) has an error of at
+# most RECOMMEND_ERROR; the recommended run is the cheapest at the fastest qualifying rate.
+RECOMMEND_SERIES = ("strain_rate", "rate_at_safety_0.4", "time_step_safety")
+
+
+def recommend(rows):
+    runs = [r for r in rows if not r["failed"] and r["series"] in RECOMMEND_SERIES and r["precision"] == "double"
+            and r["time_step_safety"] <= 0.4]
+    by_rate = {}
+    for r in runs:
+        by_rate.setdefault(r["strain_rate"], []).append(r)
+    good = [rate for rate, rs in by_rate.items() if len(rs) >= 2 and all(r["springback_error"] <= RECOMMEND_ERROR for r in rs)]
+    return min(by_rate[max(good)], key=cost) if good else None
 
 
 def classify(j):
@@ -340,7 +357,7 @@ def main():
     for r, (_, _, label, _) in zip(rows, runs):
         r["run"] = label
     seed_sb, seed_pf = scatter(rows, "springback"), scatter(rows, "tensile_failure_pressure")
-    best = recommend(rows, seed_pf)
+    best = recommend(rows)
 
     stab, stab_rows = [], []
     for s, m, label, _ in grid:
@@ -389,8 +406,8 @@ def main():
                   f"{r['tensile_failure_pressure'] / 1e3:.4g} | {fmt(r['pf_error'] and 100 * r['pf_error'], '{:.1f}')} | "
                   f"{fmt(r['cpu_time'], '{:.1f}')} | {r['wall_time']:.1f} | {r['steps']} | {r['worst_inertial_number']:.2g} | "
                   f"{r['worst_unbalanced_force_ratio']:.2g} |")
-    md += ["", "Recommended (fastest 400-particle double run with springback error <= 1 % and pf error <= the pf seed "
-           "scatter): " + (f"{best['run']} ({cost(best):.1f} CPU s, e_u error {100 * best['springback_error']:.2f} %, "
+    md += ["", f"Recommended (the fastest strain rate whose runs at time-step safety <= 0.4 all have a springback error "
+           f"<= {100 * RECOMMEND_ERROR:g} %, its cheapest run): " + (f"{best['run']} ({cost(best):.1f} CPU s, e_u error {100 * best['springback_error']:.2f} %, "
                            f"pf error {100 * best['pf_error']:.1f} %)" if best else "none"), "",
            "| dt safety | mass scaling | class | worst I | worst UFR | cause |", "|---|---|---|---|---|---|"]
     for r in stab_rows:

@@ -363,6 +363,11 @@ private:
             // strain also end it.
             auto raw = tracker(d_.raw_minimum, 1);
             auto smooth = tracker(d_.smoothed_minimum, 100);
+            // The stop needs a smoothed minimum deeper than 1e-6 P0 (~370 Pa at the default D0,
+            // 1e-2 of its pf): the smoothing starts from the first pressure, and a tension that
+            // starts from P ~ -10 Pa of noise (rate 30 1/s) otherwise stopped on it after 4 steps
+            // with pf = 12 Pa. Shallower failures still end on the two criteria below.
+            smooth.threshold = 1e-6 * d_.pressure_d0;
             raw(sim);
             const bool passed = smooth(sim);
             d_.raw_minimum = state_of(raw);
