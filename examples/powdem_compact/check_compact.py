@@ -241,7 +241,10 @@ def case_float(a):
     jd, jf = summary(ref), summary(single)
     check("in float" in jf["law"] and jf["inputs"]["precision"] == "float", "the float run says so in law and inputs")
     check_unloading_physics(jf)
-    check(jf["tensile_failure_pressure"] > 0, f"float: pf = {jf['tensile_failure_pressure']:.4g} Pa > 0")
+    # pf is not checked here: with the taper off the packing rings at P = 0 by ~9 kPa (the range
+    # of the settling hold), above this 150-particle compact's pf, so both precisions report the
+    # tension as unresolved rather than a minimum of the ringing (docs/validation.md).
+    check(jf["tension"]["stopped_because"] == jd["tension"]["stopped_because"], "float and double end the tension alike")
     # The float run starts from the double run's packing (rounded) and its trajectory diverges from
     # the double one as any perturbation does in a packing: its springback differs by trajectory
     # scatter, measured at 0.2-0.3 % at 400 particles and below the seed-to-seed scatter (~1 % at

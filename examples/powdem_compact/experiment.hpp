@@ -4,8 +4,9 @@
 // Eq. 23) and, isostatic only, strained in tension through the failure pressure pf.
 //
 // Stages: gas (the contact-free phase, compacted gas_rate_factor faster), compaction, unloading
-// (full rate above 0.1 P0, then in proportion to P down to final_rate_factor x rate), tension (at
-// that slow rate). The reasons and the measured cost of the fast gas phase and of the taper are in
+// (full rate above 0.1 P0, then in proportion to P down to final_rate_factor x rate), settle (the
+// cell held for 1000 steps while the snap cascade at P = 0 dies out), tension (at that slow rate,
+// faster in proportion to |P| for strongly adhesive compacts). The reasons and the measured cost of the fast gas phase and of the taper are in
 // examples/compaction/compaction_demo.cpp and docs/validation.md.
 //
 // Adhesion does not act during compaction (the premise, and the paper's: w enters only on
@@ -62,10 +63,10 @@ namespace powdem_compact {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-enum Stage : int { gas = 0, compaction = 1, unloading = 2, tension = 3, done = 4 };
+enum Stage : int { gas = 0, compaction = 1, unloading = 2, settle = 3, tension = 4, done = 5 };
 inline const char* stage_name(int s) {
-    static constexpr const char* names[] = {"gas", "compaction", "unloading", "tension", "done"};
-    return names[std::clamp(s, 0, 4)];
+    static constexpr const char* names[] = {"gas", "compaction", "unloading", "settle", "tension", "done"};
+    return names[std::clamp(s, 0, 5)];
 }
 
 struct StageReport {
@@ -122,7 +123,7 @@ struct Driver {
     std::array<double, 6> stress_unloaded{};
     // tension
     Tracker raw_minimum, smoothed_minimum;
-    double d_at_pf = -1, z_at_pf = -1;
+    double d_at_pf = -1, z_at_pf = -1, pressure_settled = 0, settle_min = 1e300, settle_max = -1e300;
     std::string tension_end;
     Worst worst_compaction, worst_unloading, worst_tapered;
 };
@@ -132,7 +133,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Driver, stage, stage_steps, stage_wall, wall_
                                    unloading_contacts_d0, restarted_branches_d0, cell_d0, stress_d0, axial_phase, volume_unloaded, d_unloaded,
                                    z_unloaded, radius_ratio_unloaded, pressure_unloaded, soft_contacts_unloaded,
                                    detached_unloaded, cell_unloaded, stress_unloaded, raw_minimum, smoothed_minimum,
-                                   d_at_pf, z_at_pf, tension_end, worst_compaction, worst_unloading, worst_tapered)
+                                   d_at_pf, z_at_pf, pressure_settled, settle_min, settle_max, tension_end, worst_compaction, worst_unloading, worst_tapered)
 
 template <class T>
 std::array<double, 9> to_array(const powdem::Matrix3<T>& m) {
@@ -337,7 +338,14 @@ private:
             d_.axial_phase = eq23.axial_phase;
             return l;
         }
-        default: return powdem::isostatic(T(rate * s_.final_rate_factor))(*sim_);
+        case settle: return powdem::Matrix3<T>::Zero();
+        default: {
+            // The tension runs at the slow rate while |P| is small and, like the unloading, in
+            // proportion to |P| above 0.1 final_rate_factor P0: strongly adhesive compacts (w = 5-50,
+            // pf up to 50 MPa) fail only after a few per cent of strain, at the same inertial number.
+            const double f = -double(sim_->mean_pressure()) / (0.1 * d_.pressure_d0);
+            return powdem::isostatic(T(rate * std::clamp(f, s_.final_rate_factor, 1.0)))(*sim_);
+        }
         }
     }
 
@@ -358,21 +366,31 @@ private:
         case gas: return powdem::ReachRelativeDensity<double>(s_.gas_density)(sim);
         case compaction: return powdem::ReachRelativeDensity<double>(s_.relative_density)(sim);
         case unloading: return powdem::ReachZeroStress<T>{}(sim);
+        // The unloading stops on the step that crosses P = 0; with strong adhesion the snap
+        // cascade there overshoots to a tension of kPa that relaxes over a few hundred steps (the
+        // 400-particle sweep's tension stopped inside it 3 times in 146 without this hold). The
+        // cell is held for settle_steps before the tension, so that the tension starts settled.
+        // The range of P over the second half of the hold measures what the tension's minimum must
+        // exceed: a contact that snaps and re-touches over and over keeps a strongly adhesive
+        // packing ringing by +-20 kPa (w = 50 J/m^2, D0 = 0.85), against ~10 Pa in weak ones.
+        case settle:
+            if (d_.stage_steps > settle_steps / 2) {
+                const double p = double(sim.mean_pressure());
+                d_.settle_min = std::min(d_.settle_min, p);
+                d_.settle_max = std::max(d_.settle_max, p);
+            }
+            return d_.stage_steps >= settle_steps;
         default: {
             // pf is the most negative raw mean pressure; the stage ends once a pressure smoothed over
             // ~100 steps has passed its own minimum and recovered to half of it (the raw pressure
-            // fluctuates by a few hundred Pa near P = 0, which must not pass for the failure).
-            // The unloading ends on the step that crosses P = 0, and with strong adhesion the snap
-            // cascade there overshoots to a tension of a few kPa that relaxes once the rate is slow:
-            // a minimum counts only below twice that starting tension, and pf only from there on
-            // (the sweep's 400-particle w = 5-50 runs otherwise stopped in the transient).
-            // Without adhesion there may be no minimum: 90 % of the contacts lost or a 0.3 % volume
-            // strain also end it.
+            // fluctuates by ~10 Pa near P = 0, which must not pass for the failure). A minimum counts
+            // once deeper than 1e-6 P0 (~370 Pa at the default D0, 1e-2 of its pf) and than twice
+            // the range of P over the settling hold, and pf is read from there on.
+            // Without adhesion there may be no minimum: 90 % of the contacts lost or a volume strain
+            // of 3 % (0.3 % with w = 0) also end it.
             auto raw = tracker(d_.raw_minimum, 1);
             auto smooth = tracker(d_.smoothed_minimum, 100);
-            // And deeper than 1e-6 P0 (~370 Pa at the default D0, 1e-2 of its pf): a tension that
-            // starts from P ~ -10 Pa of noise (rate 30 1/s) otherwise stopped on it after 4 steps.
-            smooth.threshold = std::max(2 * std::max(0.0, -d_.pressure_unloaded), 1e-6 * d_.pressure_d0);
+            smooth.threshold = std::max(2 * (d_.settle_max - d_.settle_min), 1e-6 * d_.pressure_d0);
             const bool passed = smooth(sim);
             if (smooth.smoothed < -smooth.threshold) raw(sim);
             d_.raw_minimum = state_of(raw);
@@ -383,11 +401,15 @@ private:
             }
             if (passed) d_.tension_end = "the pressure passed its minimum";
             else if (sim.coordination() <= 0.1 * d_.z_unloaded) d_.tension_end = "90 % of the contacts were lost";
-            else if (std::log(double(sim.cell().volume()) / d_.volume_unloaded) > 0.003) d_.tension_end = "0.3 % volume strain reached";
+            else if (std::log(double(sim.cell().volume()) / d_.volume_unloaded) > (s_.work_of_adhesion > 0 ? 0.03 : 0.003)) {
+                d_.tension_end = "the volume strain cap was reached before a pressure minimum";
+            }
             return !d_.tension_end.empty();
         }
         }
     }
+
+    static constexpr std::uint64_t settle_steps = 1000;
 
     std::uint64_t observe_every() const {
         if (s_.observe_every > 0) return s_.observe_every;
@@ -504,8 +526,14 @@ private:
             d_.pressure_unloaded = double(sim_->mean_pressure());
             d_.cell_unloaded = to_array(sim_->cell().matrix());
             d_.stress_unloaded = d_.rows.back().stress;
-            d_.stage = s_.closed_die() ? done : tension;
-            if (d_.stage == tension) begin_stage();
+            d_.stage = s_.closed_die() ? done : settle;
+            if (d_.stage == settle) begin_stage();
+            break;
+        }
+        case settle: {
+            d_.pressure_settled = double(sim_->mean_pressure());
+            d_.stage = tension;
+            begin_stage();
             break;
         }
         default: d_.stage = done; break;
@@ -668,7 +696,10 @@ private:
         j["elastic_contact_fraction_at_d0"] = d_.elastic_fraction_d0;
         j["snapped_contacts_unloaded"] = d_.detached_unloaded;
         if (isostatic) {
-            j["tension"] = {{"relative_density_at_failure", number(d_.d_at_pf)},
+            j["tension"] = {{"pressure_after_settling", d_.pressure_settled},
+                            {"pressure_range_while_settling", d_.settle_max - d_.settle_min},
+                            {"settling_steps", settle_steps},
+                            {"relative_density_at_failure", number(d_.d_at_pf)},
                             {"coordination_at_failure", number(d_.z_at_pf)},
                             {"failure_step", d_.raw_minimum.minimum_step},
                             {"stopped_because", d_.tension_end}};
