@@ -1,0 +1,282 @@
+// Whole-scene benchmark (issue 5, item 1): the peers' dense compaction scene in powdem, timed the
+// way ../shared/peers/RESULTS.md times LAMMPS and LIGGGHTS, so that one run of benchmarks/peers
+// can print powdem / LAMMPS per configuration.
+//
+//   powdem_scene_bench --particles N --density D --law hertz|adhesive --threads T --steps S
+//                      [--warmup W] [--seed K] [--json FILE] [--cache-dir DIR]
+//
+// The scene (peers' lmp_bench.in / lmp_compress.in): monosize spheres d = 300 um, E = 70 GPa,
+// nu = 0.3, rho = 2700 kg/m^3, no mass scaling, fixed dt = 2e-8 s, neighbour skin 0.1 d, triply
+// periodic cube, then W warm-up and S timed steps of slow isostatic compression, L = -5 I 1/s
+// (LAMMPS `fix deform erate -5`).
+//   hertz:    Hertz + Coulomb friction mu = 0.1 with its sticking spring (the peers' scene; they
+//             use Mindlin with Tsuji damping, we use Cundall's local damping: damping is a
+//             per-particle cost, the same for both).
+//   adhesive: the paper's elastic-plastic adhesive law (Martin 2003) with the same elastic
+//             constants, yield stress 400 MPa and w = 0.5 J/m^2 (the Fig. 3 values), and the same
+//             friction. The yield overlap h_y is about 0.2 um against mean overlaps of microns at
+//             D = 0.70, so contacts are plastic, and under the jitter of a quasi-static run they
+//             switch between plastic loading and adhesive elastic unloading: the JSON reports how
+//             many contacts are in each state at the end.
+// Preparation (not timed): random sequential addition at D = 0.35 (seeded), compaction at
+// 1e4 1/s while a loose gas (to 0.50), then 1e3 1/s to D, then 2000 settling steps at the slow
+// rate. The prepared state is cached as a powdem checkpoint in --cache-dir (keyed by law, N, D,
+// seed), so a matrix of runs compacts each packing once.
+//
+// Reported: microseconds per particle-step and nanoseconds per contact-step (wall time of the S
+// timed steps only), coordination Z and mean (Love-Weber) pressure at the end, threads,
+// neighbour rebuilds in the timed steps, peak RSS (VmHWM) per particle, and the machine.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "machine_info.hpp"
+#include "powdem/powdem.hpp"
+
+namespace {
+
+using namespace powdem;
+using T = double;
+using HertzModel = ContactModel<Hertz<T>, CoulombFriction<T>>;
+using AdhesiveModel = ContactModel<ElasticPlasticAdhesive<T>, CoulombFriction<T>>;
+template <class Model>
+using Sim = Simulation<Model, LocalDamping<T>>;
+
+constexpr T radius = 150e-6;
+constexpr T time_step = 2e-8;
+constexpr T friction = 0.1;
+constexpr T slow_rate = -5.0;     // 1/s, the peers' erate
+constexpr T damping = 0.7;        // Cundall local damping, compaction and timed steps alike
+constexpr int settle_steps = 2000;
+constexpr int cache_format = 1;   // bump when the preparation changes
+
+struct Options {
+    std::size_t particles = 4000;
+    T density = 0.70;
+    std::string law = "hertz";
+    unsigned threads = 1;
+    std::uint64_t steps = 2000;
+    std::uint64_t warmup = 1000;
+    std::uint64_t seed = 4242;
+    std::string json_path;
+    std::string cache_dir;
+};
+
+Material<T> material_of(const std::string& law) {
+    if (law == "hertz") return {70e9, 0.3, std::numeric_limits<T>::infinity(), 2700.0, 0.0};
+    return {70e9, 0.3, 400e6, 2700.0, 0.5};
+}
+
+template <class Model>
+Model model_of();
+template <>
+HertzModel model_of<HertzModel>() { return HertzModel{Hertz<T>{}, CoulombFriction<T>{friction}}; }
+template <>
+AdhesiveModel model_of<AdhesiveModel>() {
+    return AdhesiveModel{ElasticPlasticAdhesive<T>{}, CoulombFriction<T>{friction}};
+}
+
+SimulationSettings<T> settings_of(const Options& o) {
+    SimulationSettings<T> s;
+    s.time_step = time_step;
+    s.skin_ratio = 0.2;  // 0.2 R = 0.1 d
+    (void)o;
+    return s;
+}
+
+template <class Model>
+std::unique_ptr<Sim<Model>> make_sim(const Options& o, const PeriodicCell<T>& cell, std::span<const Vector3<T>> x,
+                                     std::span<const T> r, std::span<const std::uint32_t> species) {
+    return std::make_unique<Sim<Model>>(model_of<Model>(), SpeciesTable<T>({material_of(o.law)}), cell, x, r, species,
+                                        LocalDamping<T>(damping), settings_of(o));
+}
+
+std::filesystem::path cache_path(const Options& o) {
+    char name[128];
+    std::snprintf(name, sizeof name, "scene-v%d-%s-n%zu-d%.4f-seed%llu.ckpt", cache_format, o.law.c_str(), o.particles,
+                  o.density, static_cast<unsigned long long>(o.seed));
+    return std::filesystem::path(o.cache_dir) / name;
+}
+
+template <class Model>
+std::unique_ptr<Sim<Model>> load_cached(const Options& o, const std::filesystem::path& path) {
+    auto ck = load_checkpoint<typename Sim<Model>::State>(path);
+    const auto& p = ck.state.particles;
+    auto sim = make_sim<Model>(o, PeriodicCell<T>(ck.state.cell_matrix), p.position, p.radius, p.species);
+    sim->restore_state(ck.state);
+    return sim;
+}
+
+template <class Model>
+std::unique_ptr<Sim<Model>> compact(const Options& o) {
+    PackingRequest<T> request;
+    request.particles = o.particles;
+    request.relative_density = 0.35;
+    request.radii = RadiusDistribution<T>::monosize(radius);
+    request.seed = o.seed;
+    const Packing<T> p = random_loose_packing(request);
+    auto sim = make_sim<Model>(o, p.cell, p.positions, p.radii, p.species);
+    run(*sim, isostatic(T(-1e4)), ReachRelativeDensity<T>(std::min(T(0.50), o.density)), 100'000'000);
+    run(*sim, isostatic(T(-1e3)), ReachRelativeDensity<T>(o.density), 100'000'000);
+    sim->set_velocity_gradient(slow_rate * Matrix3<T>::Identity());
+    sim->advance(settle_steps);
+    return sim;
+}
+
+template <class Model>
+std::unique_ptr<Sim<Model>> prepare(const Options& o, nlohmann::json& info) {
+    const auto start = std::chrono::steady_clock::now();
+    std::unique_ptr<Sim<Model>> sim;
+    std::string how = "off";
+    if (!o.cache_dir.empty()) {
+        const auto path = cache_path(o);
+        info["cache_file"] = path.string();
+        if (std::filesystem::exists(path)) {
+            try {
+                sim = load_cached<Model>(o, path);
+                how = "hit";
+            } catch (const std::exception& e) {
+                std::cerr << "powdem_scene_bench: ignoring the cached packing " << path << ": " << e.what() << "\n";
+            }
+        }
+        if (!sim) {
+            sim = compact<Model>(o);
+            std::filesystem::create_directories(path.parent_path());
+            save_checkpoint(path, sim->capture_state());
+            how = "miss";
+        }
+    } else {
+        sim = compact<Model>(o);
+    }
+    info["cache"] = how;
+    info["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return sim;
+}
+
+template <class Model>
+nlohmann::json normal_states(const Sim<Model>& sim) {
+    nlohmann::json out = nlohmann::json::object();
+    if constexpr (!std::is_empty_v<typename Model::normal_law::history_type>) {
+        std::array<std::size_t, 6> count{};
+        sim.for_each_listed_pair([&](std::size_t, std::size_t, const auto&, const auto& h) {
+            ++count[static_cast<std::size_t>(h.normal.state)];
+        });
+        for (std::size_t s = 0; s < count.size(); ++s) {
+            out[std::string(to_string(static_cast<NormalState>(s)))] = count[s];
+        }
+    }
+    return out;
+}
+
+template <class Model>
+nlohmann::json run_scene(const Options& o) {
+    nlohmann::json prep;
+    auto sim = prepare<Model>(o, prep);
+    sim->set_velocity_gradient(slow_rate * Matrix3<T>::Identity());
+    sim->advance(o.warmup);
+
+    const std::uint64_t builds_before = sim->neighbours().build_count();
+    const std::size_t contacts_before = sim->contacts_in_touch();
+    const T density_before = sim->relative_density();
+    const auto start = std::chrono::steady_clock::now();
+    sim->advance(o.steps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::size_t contacts_after = sim->contacts_in_touch();
+
+    const double n = static_cast<double>(o.particles);
+    const double steps = static_cast<double>(o.steps);
+    const double contacts = 0.5 * static_cast<double>(contacts_before + contacts_after);
+    const std::size_t rss = powdem_scene::peak_rss_bytes();
+
+    nlohmann::json j;
+    j["code"] = "powdem";
+    j["powdem_version"] = std::to_string(version_major) + "." + std::to_string(version_minor) + "." +
+                          std::to_string(version_patch);
+    j["law"] = o.law;
+    j["particles"] = o.particles;
+    j["density_target"] = o.density;
+    j["density_start"] = density_before;
+    j["density_end"] = sim->relative_density();
+    j["threads"] = o.threads;
+    j["steps"] = o.steps;
+    j["warmup"] = o.warmup;
+    j["seed"] = o.seed;
+    j["time_step"] = sim->time_step();
+    j["wall_seconds"] = wall;
+    j["us_per_particle_step"] = wall * 1e6 / (n * steps);
+    j["ns_per_contact_step"] = contacts > 0 ? wall * 1e9 / (contacts * steps) : 0.0;
+    j["contacts"] = contacts_after;
+    j["coordination"] = sim->coordination();
+    j["mean_pressure_pa"] = sim->mean_pressure();
+    j["pairs_listed_per_particle"] = static_cast<double>(sim->neighbours().num_pairs()) / n;
+    j["neighbour_rebuilds"] = sim->neighbours().build_count() - builds_before;
+    j["peak_rss_bytes"] = rss;
+    j["peak_rss_bytes_per_particle"] = static_cast<double>(rss) / n;
+    j["normal_states"] = normal_states(*sim);
+    j["machine"] = {{"cpu", powdem_scene::cpu_model()},
+                    {"logical_cpus", powdem_scene::logical_cpus()},
+                    {"compiler", powdem_scene::compiler()}};
+    j["preparation"] = prep;
+    return j;
+}
+
+void print_line(const nlohmann::json& j) {
+    std::printf("# law       N      D  threads  steps  us/particle-step  ns/contact-step      Z   P[MPa]  rebuilds"
+                "  RSS[B]/particle\n");
+    std::printf("%-8s %6zu  %5.3f  %7u  %5llu  %16.4f  %15.2f  %5.2f  %7.1f  %8llu  %15.0f\n",
+                j["law"].get<std::string>().c_str(), j["particles"].get<std::size_t>(),
+                j["density_end"].get<double>(), j["threads"].get<unsigned>(),
+                static_cast<unsigned long long>(j["steps"].get<std::uint64_t>()), j["us_per_particle_step"].get<double>(),
+                j["ns_per_contact_step"].get<double>(), j["coordination"].get<double>(),
+                j["mean_pressure_pa"].get<double>() / 1e6,
+                static_cast<unsigned long long>(j["neighbour_rebuilds"].get<std::uint64_t>()),
+                j["peak_rss_bytes_per_particle"].get<double>());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    CLI::App app{"powdem whole-scene benchmark: the peers' dense compaction scene, timed"};
+    app.add_option("--particles", o.particles, "number of spheres")->check(CLI::Range(std::size_t(50), std::size_t(10'000'000)));
+    app.add_option("--density", o.density, "solid fraction of the timed packing (compacted from 0.35)")
+        ->check(CLI::Range(0.36, 0.95));
+    app.add_option("--law", o.law, "contact law")->check(CLI::IsMember({"hertz", "adhesive"}));
+    app.add_option("--threads", o.threads, "threads")->check(CLI::Range(1u, 256u));
+    app.add_option("--steps", o.steps, "timed steps")->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
+    app.add_option("--warmup", o.warmup, "untimed steps before the timed ones");
+    app.add_option("--seed", o.seed, "seed of the random packing");
+    app.add_option("--json", o.json_path, "write the result as JSON to this file");
+    app.add_option("--cache-dir", o.cache_dir, "folder for compacted packings (empty: no cache)");
+    o.cache_dir = (std::filesystem::temp_directory_path() / "powdem-scene-cache").string();
+    CLI11_PARSE(app, argc, argv);
+
+    if (o.threads != 1) {
+        std::cerr << "powdem_scene_bench: --threads = " << o.threads
+                  << " is outside the allowed range [1, 1]: this build of powdem runs on one thread\n";
+        return 2;
+    }
+    try {
+        const nlohmann::json j = o.law == "hertz" ? run_scene<HertzModel>(o) : run_scene<AdhesiveModel>(o);
+        print_line(j);
+        if (!o.json_path.empty()) {
+            std::ofstream out(o.json_path);
+            out << j.dump(2) << "\n";
+            if (!out) throw std::runtime_error("cannot write " + o.json_path);
+        }
+    } catch (const std::exception& e) {
+        std::cerr << "powdem_scene_bench: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
