@@ -31,6 +31,7 @@ include(CMakePackageConfigHelpers)
 option(POWDEM_BUILD_TESTS "Build the powdem tests" ${PROJECT_IS_TOP_LEVEL})
 option(POWDEM_BUILD_EXAMPLES "Build the powdem examples" ${PROJECT_IS_TOP_LEVEL})
 option(POWDEM_BUILD_BENCHMARKS "Build the powdem benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(POWDEM_OPENMP "Run the force and integration loops on several threads with OpenMP, if found (results do not depend on the thread count)" ON)
 option(POWDEM_INSTALL "Generate powdem's install rules and package files" ${PROJECT_IS_TOP_LEVEL})
 option(POWDEM_SANITIZE "Build tests/examples/benchmarks with ASan+UBSan (never the installed target)" OFF)
 option(POWDEM_WERROR "Treat warnings as errors in powdem's own tests/examples/benchmarks" OFF)
@@ -66,6 +67,19 @@ target_include_directories(powdem INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(powdem INTERFACE cxx_std_20)
 target_link_libraries(powdem INTERFACE Eigen3::Eigen Boost::headers)
+
+# OpenMP is optional: without it (or with POWDEM_OPENMP=OFF) the same loops run serially and give
+# the same results. The installed config looks for OpenMP again only if this build used it.
+set(POWDEM_USES_OPENMP OFF)
+if(POWDEM_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(powdem INTERFACE OpenMP::OpenMP_CXX)
+    set(POWDEM_USES_OPENMP ON)
+  else()
+    message(STATUS "powdem: OpenMP not found, the engine runs on one thread")
+  endif()
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # Install + package files. Header-only, so the package lives under share/ (ARCH_INDEPENDENT).
@@ -117,6 +131,6 @@ endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   message(STATUS "powdem ${PROJECT_VERSION}: tests=${POWDEM_BUILD_TESTS} examples=${POWDEM_BUILD_EXAMPLES} "
-                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
+                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
                  "build type=${CMAKE_BUILD_TYPE}")
 endif()

@@ -9,6 +9,8 @@
 // nu = 0.3, rho = 2700 kg/m^3, no mass scaling, fixed dt = 2e-8 s, neighbour skin 0.1 d, triply
 // periodic cube, then W warm-up and S timed steps of slow isostatic compression, L = -5 I 1/s
 // (LAMMPS `fix deform erate -5`).
+// Particles are re-numbered in linked-cell order at neighbour rebuilds (reorder_particles), and
+// --threads sets SimulationSettings::threads (results are bit-identical for any count).
 //   hertz:    Hertz + Coulomb friction mu = 0.1 with its sticking spring (the peers' scene; they
 //             use Mindlin with Tsuji damping, we use Cundall's local damping: damping is a
 //             per-particle cost, the same for both).
@@ -31,6 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -90,7 +93,8 @@ SimulationSettings<T> settings_of(const Options& o) {
     SimulationSettings<T> s;
     s.time_step = time_step;
     s.skin_ratio = 0.2;  // 0.2 R = 0.1 d
-    (void)o;
+    s.threads = static_cast<int>(o.threads);
+    s.reorder_particles = true;  // cell order at rebuilds: what makes 32000 particles cost what 500 do
     return s;
 }
 
@@ -158,6 +162,7 @@ std::unique_ptr<Sim<Model>> prepare(const Options& o, nlohmann::json& info) {
     } else {
         sim = compact<Model>(o);
     }
+    sim->rebuild_neighbours();  // cell order now, whatever order the cache was written in
     info["cache"] = how;
     info["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return sim;
@@ -178,6 +183,28 @@ nlohmann::json normal_states(const Sim<Model>& sim) {
     return out;
 }
 
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// FNV-1a 64 of the final positions and velocities in particle order: equal checksums mean a
+// bit-identical trajectory (thread counts, optimisations that must not change the physics).
+template <class Model>
+std::string state_checksum(const Sim<Model>& sim) {
+    std::uint64_t h = 14695981039346656037ull;
+    auto mix = [&](const auto& v) {
+        const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+        for (std::size_t k = 0; k < v.size() * sizeof(v[0]); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+    };
+    mix(sim.particles().position);
+    mix(sim.particles().velocity);
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
+}
+
 template <class Model>
 nlohmann::json run_scene(const Options& o) {
     nlohmann::json prep;
@@ -188,9 +215,11 @@ nlohmann::json run_scene(const Options& o) {
     const std::uint64_t builds_before = sim->neighbours().build_count();
     const std::size_t contacts_before = sim->contacts_in_touch();
     const T density_before = sim->relative_density();
+    const double cpu_start = process_cpu_seconds();
     const auto start = std::chrono::steady_clock::now();
     sim->advance(o.steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu = process_cpu_seconds() - cpu_start;
     const std::size_t contacts_after = sim->contacts_in_touch();
 
     const double n = static_cast<double>(o.particles);
@@ -214,6 +243,9 @@ nlohmann::json run_scene(const Options& o) {
     j["time_step"] = sim->time_step();
     j["wall_seconds"] = wall;
     j["us_per_particle_step"] = wall * 1e6 / (n * steps);
+    // CPU time of all threads: on a loaded shared machine the steadier figure for 1 thread.
+    j["cpu_seconds"] = cpu;
+    j["cpu_us_per_particle_step"] = cpu * 1e6 / (n * steps);
     j["ns_per_contact_step"] = contacts > 0 ? wall * 1e9 / (contacts * steps) : 0.0;
     j["contacts"] = contacts_after;
     j["coordination"] = sim->coordination();
@@ -223,6 +255,7 @@ nlohmann::json run_scene(const Options& o) {
     j["peak_rss_bytes"] = rss;
     j["peak_rss_bytes_per_particle"] = static_cast<double>(rss) / n;
     j["normal_states"] = normal_states(*sim);
+    j["state_checksum"] = state_checksum(*sim);
     j["machine"] = {{"cpu", powdem_scene::cpu_model()},
                     {"logical_cpus", powdem_scene::logical_cpus()},
                     {"compiler", powdem_scene::compiler()}};
@@ -232,15 +265,15 @@ nlohmann::json run_scene(const Options& o) {
 
 void print_line(const nlohmann::json& j) {
     std::printf("# law       N      D  threads  steps  us/particle-step  ns/contact-step      Z   P[MPa]  rebuilds"
-                "  RSS[B]/particle\n");
-    std::printf("%-8s %6zu  %5.3f  %7u  %5llu  %16.4f  %15.2f  %5.2f  %7.1f  %8llu  %15.0f\n",
+                "  RSS[B]/particle  cpu-us/particle-step\n");
+    std::printf("%-8s %6zu  %5.3f  %7u  %5llu  %16.4f  %15.2f  %5.2f  %7.1f  %8llu  %15.0f  %19.4f\n",
                 j["law"].get<std::string>().c_str(), j["particles"].get<std::size_t>(),
                 j["density_end"].get<double>(), j["threads"].get<unsigned>(),
                 static_cast<unsigned long long>(j["steps"].get<std::uint64_t>()), j["us_per_particle_step"].get<double>(),
                 j["ns_per_contact_step"].get<double>(), j["coordination"].get<double>(),
                 j["mean_pressure_pa"].get<double>() / 1e6,
                 static_cast<unsigned long long>(j["neighbour_rebuilds"].get<std::uint64_t>()),
-                j["peak_rss_bytes_per_particle"].get<double>());
+                j["peak_rss_bytes_per_particle"].get<double>(), j["cpu_us_per_particle_step"].get<double>());
 }
 
 }  // namespace
@@ -261,9 +294,9 @@ int main(int argc, char** argv) {
     o.cache_dir = (std::filesystem::temp_directory_path() / "powdem-scene-cache").string();
     CLI11_PARSE(app, argc, argv);
 
-    if (o.threads != 1) {
+    if (o.threads != 1 && !parallel_available) {
         std::cerr << "powdem_scene_bench: --threads = " << o.threads
-                  << " is outside the allowed range [1, 1]: this build of powdem runs on one thread\n";
+                  << " is outside the allowed range [1, 1]: this build has no OpenMP (POWDEM_OPENMP)\n";
         return 2;
     }
     try {

@@ -2,6 +2,7 @@
 // Umbrella header: everything public in powdem, layer by layer (architecture.md).
 
 #include "powdem/core/error.hpp"
+#include "powdem/core/parallel.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/core/version.hpp"
 
@@ -33,6 +34,7 @@
 #include "powdem/neighbour/for_each_pair.hpp"
 #include "powdem/neighbour/index_pair.hpp"
 #include "powdem/neighbour/linked_cells.hpp"
+#include "powdem/neighbour/pair_layout.hpp"
 #include "powdem/neighbour/verlet_list.hpp"
 
 #include "powdem/integrate/critical_time_step.hpp"

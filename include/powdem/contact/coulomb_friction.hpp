@@ -78,17 +78,19 @@ public:
             xi.setZero();
             return Vector3<T>::Zero();
         }
-        const T length = xi.norm();
+        // Squared lengths, and one square root per step while sticking: the force loop's cost
+        // is in its square roots and divisions.
+        const T length2 = xi.squaredNorm();
         xi -= n.dot(xi) * n;  // rotate into the current plane, keeping the length
-        const T projected = xi.norm();
-        if (projected > T(0)) xi *= length / projected;
+        const T projected2 = xi.squaredNorm();
+        if (projected2 > T(0)) xi *= std::sqrt(length2 / projected2);
         xi += increment - n.dot(increment) * n;
         const T k = stiffness(normal, pair);
         Vector3<T> force = -k * xi;
         const T limit = sliding_limit(normal.force);
-        const T magnitude = force.norm();
-        if (magnitude > limit) {
-            force *= limit / magnitude;
+        const T magnitude2 = force.squaredNorm();
+        if (magnitude2 > limit * limit) {
+            force *= limit / std::sqrt(magnitude2);
             xi = -force / k;
         }
         return force;

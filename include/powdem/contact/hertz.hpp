@@ -17,11 +17,12 @@ public:
     using scalar_type = T;
     using history_type = NoHistory;
 
-    // N_H = (4/3) E_pq sqrt(r_pq) h^(3/2)
+    // N_H = (4/3) E_pq sqrt(r_pq) h^(3/2), written (4/3) E_pq a h with a = sqrt(r_pq h): one square
+    // root, shared with the contact radius (the force loop's cost is in its square roots).
     // A NaN overlap gives a NaN force (never a plausible 0).
     [[nodiscard]] static T force(T h, const PairProperties<T>& pair) noexcept {
         if (h <= T(0)) return T(0);
-        return T(4) / T(3) * pair.effective_modulus * std::sqrt(pair.effective_radius) * h * std::sqrt(h);
+        return force_from_radius(h, std::sqrt(pair.effective_radius * h), pair);
     }
 
     // a^2 = r_pq h
@@ -31,7 +32,8 @@ public:
 
     [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type&) const noexcept {
         if (h <= T(0)) return {T(0), T(0), NormalState::separated};
-        return {force(h, pair), contact_radius(h, pair), NormalState::elastic};
+        const T a = std::sqrt(pair.effective_radius * h);
+        return {force_from_radius(h, a, pair), a, NormalState::elastic};
     }
 
     // dN/dh = 2 E_pq a
@@ -40,6 +42,11 @@ public:
     }
 
     [[nodiscard]] T interaction_range(const PairProperties<T>&) const noexcept { return T(0); }
+
+private:
+    static T force_from_radius(T h, T a, const PairProperties<T>& pair) noexcept {
+        return T(4) / T(3) * pair.effective_modulus * a * h;
+    }
 };
 
 }  // namespace powdem

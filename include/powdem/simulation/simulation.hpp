@@ -5,6 +5,7 @@
 // Love-Weber stress, and the failure checks. Loading paths drive it from outside (control/).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -23,6 +25,7 @@
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/species_table.hpp"
 #include "powdem/core/error.hpp"
+#include "powdem/core/parallel.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/integrate/critical_time_step.hpp"
 #include "powdem/integrate/damping.hpp"
@@ -30,6 +33,8 @@
 #include "powdem/integrate/velocity_verlet.hpp"
 #include "powdem/neighbour/contact_store.hpp"
 #include "powdem/neighbour/for_each_pair.hpp"
+#include "powdem/neighbour/linked_cells.hpp"
+#include "powdem/neighbour/pair_layout.hpp"
 #include "powdem/neighbour/verlet_list.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
 #include "powdem/stress/love_weber.hpp"
@@ -57,6 +62,13 @@ struct SimulationSettings {
     T energy_blow_up_factor = T(2); // kinetic energy above this x (work in + initial) stops the run; +inf: off
     std::size_t time_step_update_every = 50;  // steps between critical-step estimates
     DeformationScheme deformation = DeformationScheme::exponential;
+    // Threads for the force and integration loops: 1 serial, 0 OpenMP's default, n. The results are
+    // the same to the last bit for every count (core/parallel.hpp); without OpenMP always 1.
+    int threads = 1;
+    // Re-number the particles in linked-cell order at every neighbour rebuild, so that neighbours
+    // sit close in memory (large packings run faster). Particle indices then change at rebuilds:
+    // original_index() maps them back. Needs a history with swap_roles() (or swap-symmetric).
+    bool reorder_particles = false;
 };
 
 // One contact as the statistics see it (for_each_contact).
@@ -72,6 +84,14 @@ struct ContactView {
     T overlap;
 };
 
+// How a step runs (the hot path). Positions are wrapped into the primary cell and, if asked,
+// re-ordered at neighbour rebuilds only, so each listed pair keeps its lattice image between
+// builds (pair_layout.hpp). Pair forces are computed entry by entry into a per-entry buffer, in
+// fixed blocks of entries (in parallel with threads > 1), the Love-Weber sum and contact counts
+// per block and then in block order; each particle then gathers its force from the buffer, in the
+// order a serial loop over entries would have added it, and is kicked in the same pass. Nothing
+// depends on the thread count, so trajectories are bit-identical for any `threads`.
+//
 // Rotations: off by default (the paper omits them, model.md section 4). With Rotations = true
 // each sphere carries an angular velocity, tangential forces exert torques about its centre, and
 // the contact-point velocity includes w x r; with false none of it is stored or computed.
@@ -110,6 +130,13 @@ public:
         if constexpr (Rotations) particles_.enable_rotations();
         cell_.require_cutoff(T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() + max_interaction_range(),
                              "largest interaction distance");
+        if (settings_.reorder_particles && !reorderable) {
+            throw invalid_parameter("powdem: reorder_particles = true needs a contact history with swap_roles() or "
+                                    "`static constexpr bool swap_symmetric = true`; this model's history has neither");
+        }
+        original_index_.resize(particles_.size());
+        for (std::size_t i = 0; i < particles_.size(); ++i) original_index_[i] = static_cast<std::uint32_t>(i);
+        detect_uniform_pairs();
         time_step_ = settings_.time_step;
         update_neighbours(true);
         compute_forces();
@@ -130,6 +157,11 @@ public:
     [[nodiscard]] T critical_time_step() const noexcept { return critical_time_step_; }
     [[nodiscard]] const Matrix3<T>& velocity_gradient() const noexcept { return velocity_gradient_; }
     [[nodiscard]] T external_work() const noexcept { return external_work_; }
+    // original_index()[i]: the index particle i had when the simulation was built (differs from i
+    // only with settings().reorder_particles).
+    [[nodiscard]] std::span<const std::uint32_t> original_index() const noexcept { return original_index_; }
+    // Threads the force and integration loops use.
+    [[nodiscard]] int threads() const noexcept { return threads_; }
 
     // The imposed velocity gradient L of the cell (held until changed).
     void set_velocity_gradient(const Matrix3<T>& l) {
@@ -177,8 +209,9 @@ public:
     // Calls visit(ContactView) for every listed pair whose surfaces are in touch.
     template <class Visitor>
     void for_each_contact(Visitor&& visit) const {
+        const auto shifts = PairLayout<T>::lattice_shifts(cell_);
         for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
-            const Geometry g = geometry(i, j);
+            const Geometry g = geometry(i, j, p, shifts);
             const PairProperties<T> pair = pair_of(i, j);
             auto copy = store_[p];
             ContactKinematics<T> k{g.overlap, g.normal, Vector3<T>::Zero()};
@@ -200,24 +233,28 @@ public:
     // One velocity Verlet step with the affine deformation of the cell. Throws SimulationFailure.
     void step() {
         const T dt = time_step_;
-        half_kick(dt);
-        drift<T>(particles_.position, particles_.velocity, dt);
         const Matrix3<T> increment = displacement_gradient_increment(velocity_gradient_, dt, settings_.deformation);
         // Stress power -V sigma:L, compression positive, with the stress of the last forces.
         external_work_ -= (stress_.virial().cwiseProduct(velocity_gradient_)).sum() * dt;
-        if (cell_.apply_displacement_gradient(increment) != CellStatus::ok) {
+        // The cell is checked before the particles move: a failure leaves them where they were.
+        PeriodicCell<T> moved = cell_;
+        if (moved.apply_displacement_gradient(increment) != CellStatus::ok) {
             fail(FailureCause::cell_failure, SimulationFailure::nowhere, SimulationFailure::nowhere,
                  "the velocity gradient would invert the cell or make it non-finite");
         }
-        apply_affine_motion<T>(increment, particles_.position);
+        cell_ = moved;
+        kick_drift_deform(dt, increment);
         update_neighbours(false);
-        compute_forces();
-        half_kick(dt);
+        const T kinetic = compute_forces(dt);
         ++step_;
         time_ += dt;
-        check_state();
+        check_state(kinetic);
         if (step_ % settings_.time_step_update_every == 0) update_time_step();
     }
+
+    // Rebuilds the neighbour list now (re-numbering the particles if settings().reorder_particles),
+    // e.g. after restoring a state written in another order. Rebuilds keep every contact history.
+    void rebuild_neighbours() { update_neighbours(true); }
 
     // Runs n steps.
     void advance(std::uint64_t n) {
@@ -273,6 +310,11 @@ public:
         }
         particles_ = s.particles;
         if (cell_.set_matrix(s.cell_matrix) != CellStatus::ok) throw invalid_parameter("powdem: checkpoint cell matrix is invalid");
+        // States captured by this class are wrapped already (capture_state rebuilds); this is a
+        // no-op for them and keeps the image bound of pair_layout.hpp for any other.
+        wrap_positions();
+        for (std::size_t i = 0; i < particles_.size(); ++i) original_index_[i] = static_cast<std::uint32_t>(i);
+        detect_uniform_pairs();
         velocity_gradient_ = s.velocity_gradient;
         step_ = s.step;
         time_ = s.time;
@@ -292,6 +334,7 @@ public:
             throw invalid_parameter("powdem: checkpoint contact list does not match the restored positions");
         }
         for (std::size_t p = 0; p < pairs.size(); ++p) store_[p] = s.histories[p];
+        rebuild_layout();
         // Forces and torques are the state's own (particles_). The Love-Weber sum is rebuilt
         // exactly: each add() puts one row of the virial into a zero matrix (1 x v and 0 x v are
         // exact; a sum that starts from +0 is never -0, so no sign of zero is lost).
@@ -317,6 +360,7 @@ private:
         require_non_negative("skin_ratio", s.skin_ratio);
         require_positive("max_overlap_ratio", s.max_overlap_ratio);
         require_in_range("energy_blow_up_factor", s.energy_blow_up_factor, T(1), Bound::open, std::numeric_limits<T>::infinity(), Bound::closed);
+        require_in_range("threads", T(s.threads), T(0), Bound::closed, T(1024), Bound::closed);
         if (s.time_step_update_every == 0) throw invalid_parameter("powdem: time_step_update_every = 0 is outside the allowed range [1, +inf)");
         return s;
     }
@@ -340,38 +384,119 @@ private:
         return species_.pair(particles_.species[i], particles_.species[j], particles_.radius[i], particles_.radius[j]);
     }
 
-    Geometry geometry(std::size_t i, std::size_t j) const noexcept {
+    // The pair of entry p through the image fixed at the last build (shifts: lattice_shifts(cell_)).
+    Geometry geometry(std::size_t i, std::size_t j, std::size_t p, const std::array<Vector3<T>, 27>& shifts) const noexcept {
         Geometry g;
-        g.branch = cell_.rounded_image(particles_.position[j] - particles_.position[i]);
+        g.branch = (particles_.position[j] - particles_.position[i]) + shifts[layout_.image()[p]];
         g.distance = g.branch.norm();
-        g.normal = g.distance > T(0) ? Vector3<T>(g.branch / g.distance) : Vector3<T>(Vector3<T>::UnitX());
+        // As the force loop computes it, so that a ContactView shows the forces the step used.
+        g.normal = g.distance > T(0) ? Vector3<T>(g.branch * (T(1) / g.distance)) : Vector3<T>(Vector3<T>::UnitX());
         g.overlap = particles_.radius[i] + particles_.radius[j] - g.distance;
         return g;
     }
 
-    void half_kick(T dt) noexcept {
-        powdem::half_kick<T>(particles_.velocity, particles_.force, particles_.mass, dt, damping_);
-        if constexpr (Rotations) {
-            const T half = dt / T(2);
-            for (std::size_t i = 0; i < particles_.size(); ++i) {
-                const T inertia = particles_.moment_of_inertia(i);
-                particles_.angular_velocity[i] +=
-                    half / inertia * damping_(particles_.torque[i], particles_.angular_velocity[i], inertia);
+    static constexpr bool reorderable =
+        std::is_empty_v<history_type> || detail::history_with_swap_roles<history_type> ||
+        detail::history_swap_symmetric<history_type>;
+    // Entries per block of the pair loop and particles per block of the particle loops: large
+    // enough that a block amortises its partial sums, small enough to share 32000 particles well.
+    static constexpr std::size_t pair_block = 2048;
+    static constexpr std::size_t particle_block = 512;
+
+    // Monosize, single-species packings (the common case) use one PairProperties for every pair.
+    void detect_uniform_pairs() {
+        uniform_pairs_ = true;
+        for (std::size_t i = 1; i < particles_.size() && uniform_pairs_; ++i) {
+            uniform_pairs_ = particles_.radius[i] == particles_.radius[0] && particles_.species[i] == particles_.species[0];
+        }
+        if (!particles_.size()) return;
+        uniform_pair_ = pair_of(0, 0);
+    }
+
+    // First half of a step, per particle: v += (dt/2) F/m (damped), x += dt v, x += E x: what
+    // half_kick, drift and apply_affine_motion do, in one pass.
+    void kick_drift_deform(T dt, const Matrix3<T>& increment) noexcept {
+        const T half = dt / T(2);
+        Vector3<T>* x = particles_.position.data();
+        Vector3<T>* v = particles_.velocity.data();
+        const Vector3<T>* f = particles_.force.data();
+        const T* m = particles_.mass.data();
+        parallel_blocks(particles_.size(), particle_block, threads_, [&](std::size_t, std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                v[i] += half / m[i] * damping_(f[i], v[i], m[i]);
+                if constexpr (Rotations) {
+                    const T inertia = particles_.moment_of_inertia(i);
+                    particles_.angular_velocity[i] +=
+                        half / inertia * damping_(particles_.torque[i], particles_.angular_velocity[i], inertia);
+                }
+                x[i] += dt * v[i];
+                x[i] += increment * x[i];
             }
+        });
+    }
+
+    // Particles whose fractional coordinates left [0, 1) move back by a lattice vector (the
+    // others are not touched): pair images then stay within {-1, 0, 1}^3 (pair_layout.hpp).
+    void wrap_positions() noexcept {
+        for (Vector3<T>& x : particles_.position) {
+            const Vector3<T> s = cell_.to_fractional(x);
+            if (!s.allFinite()) continue;  // the list build reports it
+            const Vector3<T> n(std::floor(s[0]), std::floor(s[1]), std::floor(s[2]));
+            if (n.isZero()) continue;
+            x -= cell_.matrix() * n;
         }
     }
 
+    // Linked-cell order: particles of one bin together, bins in grid order. Returns old_to_new.
+    void reorder_in_cell_order() {
+        const std::size_t n = particles_.size();
+        sort_bins_.build(cell_, particles_.position, list_.list_cutoff());
+        new_to_old_.clear();
+        for (std::size_t b = 0; b < sort_bins_.num_bins(); ++b) {
+            for (const auto i : sort_bins_.particles_in(b)) new_to_old_.push_back(i);
+        }
+        old_to_new_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) old_to_new_[new_to_old_[k]] = static_cast<std::uint32_t>(k);
+        auto permute = [&](auto& v) {
+            if (v.empty()) return;
+            auto copy = v;
+            for (std::size_t k = 0; k < n; ++k) v[k] = copy[new_to_old_[k]];
+        };
+        permute(particles_.position);
+        permute(particles_.velocity);
+        permute(particles_.force);
+        permute(particles_.radius);
+        permute(particles_.mass);
+        permute(particles_.species);
+        permute(particles_.angular_velocity);
+        permute(particles_.torque);
+        permute(original_index_);
+    }
+
     void update_neighbours(bool force_rebuild) {
-        const NeighbourUpdate u = force_rebuild ? list_.build(cell_, particles_.position, particles_.radius)
-                                                : list_.update(cell_, particles_.position, particles_.radius);
+        if (!force_rebuild) {
+            if (!cell_.fits(list_.list_cutoff())) {
+                fail(FailureCause::neighbour_failure, SimulationFailure::nowhere, SimulationFailure::nowhere,
+                     std::string(to_string(NeighbourStatus::cell_too_small)));
+            }
+            if (!list_.needs_rebuild(cell_, particles_.position)) return;  // also true for a NaN position
+        }
+        wrap_positions();
+        const bool reorder = settings_.reorder_particles && list_.build_count() > 0;
+        if (reorder) reorder_in_cell_order();
+        const NeighbourUpdate u = list_.build(cell_, particles_.position, particles_.radius);
         if (u.status != NeighbourStatus::ok) {
             // A NaN position is found first by the neighbour update: report it as what it is.
             const FailureCause cause = u.status == NeighbourStatus::non_finite_position ? FailureCause::non_finite_state
                                                                                       : FailureCause::neighbour_failure;
             fail(cause, u.particle, SimulationFailure::nowhere, std::string(to_string(u.status)));
         }
-        if (!u.rebuilt) return;
-        const ContactSyncReport report = store_.sync(list_);
+        ContactSyncReport report;
+        if constexpr (reorderable) {
+            report = reorder ? store_.sync(list_, old_to_new_) : store_.sync(list_);
+        } else {
+            report = store_.sync(list_);
+        }
         if (report.status != ContactSyncStatus::ok) {
             fail(FailureCause::contact_history_lost, SimulationFailure::nowhere, SimulationFailure::nowhere,
                  std::string(to_string(report.status)));
@@ -381,77 +506,200 @@ private:
                  std::to_string(report.dropped_active) +
                      " touching contacts left the neighbour list: the law's interaction range is too short");
         }
+        rebuild_layout();
     }
 
-    void compute_forces() {
-        for (auto& f : particles_.force) f.setZero();
-        if constexpr (Rotations) {
-            for (auto& t : particles_.torque) t.setZero();
+    void rebuild_layout() {
+        const std::size_t bad = layout_.build(list_, cell_, particles_.position);
+        if (bad != PairLayout<T>::no_entry) {
+            fail(FailureCause::neighbour_failure, layout_.first()[bad], list_.neighbours()[bad],
+                 "a listed pair is more than one cell apart (positions not wrapped)");
         }
-        stress_.clear();
-        touching_ = 0;
+        const std::size_t pairs = list_.num_pairs();
+        pair_force_.resize(pairs);
+        if constexpr (Rotations) {
+            pair_torque_first_.resize(pairs);
+            pair_torque_second_.resize(pairs);
+        }
+        pair_blocks_.resize(std::max<std::size_t>(1, block_count(pairs, pair_block)));
+        particle_energy_.resize(std::max<std::size_t>(1, block_count(particles_.size(), particle_block)));
+    }
+
+    struct PairBlock {
+        LoveWeberStress<T> stress;
+        std::size_t touching = 0;
+        T worst_ratio = T(0);  // largest h / min(r) above max_overlap_ratio (0: none)
+        std::size_t bad_i = SimulationFailure::nowhere, bad_j = SimulationFailure::nowhere;
+    };
+
+    // Forces of every listed pair into pair_force_ (on the first particle), the Love-Weber sum and
+    // the contact count; then every particle's force, gathered. With dt > 0 the gather also does
+    // the second half kick and returns the kinetic energy (dt = 0: no kick, returns 0).
+    T compute_forces(T kick_dt = T(0)) {
+        const std::size_t pairs = list_.num_pairs();
         const T range = list_.interaction_range();
         const T dt = time_step_;
-        std::size_t bad_i = SimulationFailure::nowhere, bad_j = SimulationFailure::nowhere;
-        T worst_ratio = T(0);
-        for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
-            const Geometry g = geometry(i, j);
-            history_type& history = store_[p];
-            if (g.overlap <= -range && !history_is_active(history)) return;
-            ContactKinematics<T> k{g.overlap, g.normal, Vector3<T>::Zero()};
-            if constexpr (Model::has_tangential) {
-                // Relative velocity of the first particle's contact point: fluctuations plus the
-                // affine field across the branch (the image of j moves with L (x_i + branch)).
-                Vector3<T> relative = particles_.velocity[i] - particles_.velocity[j] - velocity_gradient_ * g.branch;
-                if constexpr (Rotations) {
-                    // Contact point at the middle of the overlap: lever arms r - h/2 from each centre.
-                    const T arm_i = particles_.radius[i] - g.overlap / T(2);
-                    const T arm_j = particles_.radius[j] - g.overlap / T(2);
-                    relative += (arm_i * particles_.angular_velocity[i] + arm_j * particles_.angular_velocity[j]).cross(g.normal);
+        const T max_ratio = settings_.max_overlap_ratio;
+        const auto shifts = PairLayout<T>::lattice_shifts(cell_);
+        const Vector3<T>* x = particles_.position.data();
+        const Vector3<T>* v = particles_.velocity.data();
+        const T* r = particles_.radius.data();
+        const std::uint32_t* first = layout_.first().data();
+        const std::uint32_t* second = list_.neighbours().data();
+        const std::uint8_t* image = layout_.image().data();
+        Vector3<T>* out = pair_force_.data();
+        const Matrix3<T> l = velocity_gradient_;
+
+        parallel_blocks(pairs, pair_block, threads_, [&](std::size_t b, std::size_t begin, std::size_t end) {
+            PairBlock block;
+            for (std::size_t p = begin; p < end; ++p) {
+                const std::size_t i = first[p], j = second[p];
+                const Vector3<T> branch = (x[j] - x[i]) + shifts[image[p]];
+                const T d2 = branch.squaredNorm();
+                const T reach = r[i] + r[j] + range;
+                history_type& history = store_[p];
+                if (d2 > reach * reach && !history_is_active(history)) {  // out of range: no law call
+                    out[p].setZero();
+                    if constexpr (Rotations) {
+                        pair_torque_first_[p].setZero();
+                        pair_torque_second_[p].setZero();
+                    }
+                    continue;
                 }
-                k.tangential_increment = relative * dt;
+                const T distance = std::sqrt(d2);
+                const Vector3<T> normal = distance > T(0) ? Vector3<T>(branch * (T(1) / distance)) : Vector3<T>(Vector3<T>::UnitX());
+                const T overlap = r[i] + r[j] - distance;
+                ContactKinematics<T> k{overlap, normal, Vector3<T>::Zero()};
+                if constexpr (Model::has_tangential) {
+                    // Relative velocity of the first particle's contact point: fluctuations plus the
+                    // affine field across the branch (the image of j moves with L (x_i + branch)).
+                    Vector3<T> relative = v[i] - v[j] - l * branch;
+                    if constexpr (Rotations) {
+                        // Contact point at the middle of the overlap: lever arms r - h/2 from each centre.
+                        const T arm_i = r[i] - overlap / T(2);
+                        const T arm_j = r[j] - overlap / T(2);
+                        relative += (arm_i * particles_.angular_velocity[i] + arm_j * particles_.angular_velocity[j]).cross(normal);
+                    }
+                    k.tangential_increment = relative * dt;
+                }
+                const ContactForce<T> f = model_.evaluate(k, uniform_pairs_ ? uniform_pair_ : pair_of(i, j), history);
+                if (!in_contact(f.normal.state)) {
+                    out[p].setZero();
+                    if constexpr (Rotations) {
+                        pair_torque_first_[p].setZero();
+                        pair_torque_second_[p].setZero();
+                    }
+                    continue;
+                }
+                ++block.touching;
+                const Vector3<T> on_first = f.on_first(normal);
+                out[p] = on_first;
+                if constexpr (Rotations) {
+                    if constexpr (Model::has_tangential) {
+                        // Torques of the tangential force about each centre (the normal force passes through it).
+                        const Vector3<T> moment = normal.cross(f.tangential);
+                        pair_torque_first_[p] = (r[i] - overlap / T(2)) * moment;
+                        pair_torque_second_[p] = (r[j] - overlap / T(2)) * moment;
+                    } else {
+                        pair_torque_first_[p].setZero();
+                        pair_torque_second_[p].setZero();
+                    }
+                }
+                block.stress.add(branch, -on_first);
+                const T r_min = std::min(r[i], r[j]);
+                if (overlap > max_ratio * r_min && overlap / r_min > block.worst_ratio) {
+                    block.worst_ratio = overlap / r_min;
+                    block.bad_i = i;
+                    block.bad_j = j;
+                }
             }
-            const ContactForce<T> f = model_.evaluate(k, pair_of(i, j), history);
-            if (!in_contact(f.normal.state)) return;
-            ++touching_;
-            const Vector3<T> on_first = f.on_first(g.normal);
-            particles_.force[i] += on_first;
-            particles_.force[j] -= on_first;
-            if constexpr (Rotations && Model::has_tangential) {
-                // Torques of the tangential force about each centre (the normal force passes through it).
-                const Vector3<T> moment = g.normal.cross(f.tangential);
-                particles_.torque[i] += (particles_.radius[i] - g.overlap / T(2)) * moment;
-                particles_.torque[j] += (particles_.radius[j] - g.overlap / T(2)) * moment;
-            }
-            stress_.add(g.branch, -on_first);
-            const T ratio = g.overlap / std::min(particles_.radius[i], particles_.radius[j]);
-            if (ratio > worst_ratio) {
-                worst_ratio = ratio;
-                bad_i = i;
-                bad_j = j;
-            }
+            pair_blocks_[b] = block;
         });
+
+        stress_.clear();
+        touching_ = 0;
+        T worst_ratio = T(0);
+        std::size_t bad_i = SimulationFailure::nowhere, bad_j = SimulationFailure::nowhere;
+        for (std::size_t b = 0; b < block_count(pairs, pair_block); ++b) {
+            const PairBlock& block = pair_blocks_[b];
+            stress_.add(block.stress);
+            touching_ += block.touching;
+            if (block.worst_ratio > worst_ratio) {
+                worst_ratio = block.worst_ratio;
+                bad_i = block.bad_i;
+                bad_j = block.bad_j;
+            }
+        }
+        const T kinetic = gather_forces(kick_dt);
         if (worst_ratio > settings_.max_overlap_ratio) {
             fail(FailureCause::runaway_overlap, bad_i, bad_j,
                  "h / min(r) = " + detail::format_value(worst_ratio) + " above max_overlap_ratio = " +
                      detail::format_value(settings_.max_overlap_ratio));
         }
+        return kinetic;
     }
 
-    void check_state() {
-        for (std::size_t i = 0; i < particles_.size(); ++i) {
-            bool finite = particles_.position[i].allFinite() && particles_.velocity[i].allFinite() &&
-                          particles_.force[i].allFinite();
-            if constexpr (Rotations) finite = finite && particles_.angular_velocity[i].allFinite();
-            if (!finite) {
-                fail(FailureCause::non_finite_state, i, SimulationFailure::nowhere, "position, velocity or force is NaN or inf");
+    // Each particle's force (and torque) from the entries it takes part in: as second particle
+    // (incidence, ascending) then as first (its row), the order of a serial loop over entries.
+    T gather_forces(T kick_dt) noexcept {
+        const T half = kick_dt / T(2);
+        const std::size_t* rows = list_.offsets().data();
+        const std::size_t* inc_offsets = layout_.incidence_offsets().data();
+        const std::uint32_t* inc = layout_.incidence().data();
+        const Vector3<T>* pf = pair_force_.data();
+        Vector3<T>* force = particles_.force.data();
+        Vector3<T>* v = particles_.velocity.data();
+        const T* m = particles_.mass.data();
+        const std::size_t n = particles_.size();
+        parallel_blocks(n, particle_block, threads_, [&](std::size_t b, std::size_t begin, std::size_t end) {
+            T energy = T(0);
+            for (std::size_t i = begin; i < end; ++i) {
+                Vector3<T> f = Vector3<T>::Zero();
+                for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) f -= pf[inc[q]];
+                for (std::size_t p = rows[i]; p < rows[i + 1]; ++p) f += pf[p];
+                force[i] = f;
+                if constexpr (Rotations) {
+                    Vector3<T> t = Vector3<T>::Zero();
+                    for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) t += pair_torque_second_[inc[q]];
+                    for (std::size_t p = rows[i]; p < rows[i + 1]; ++p) t += pair_torque_first_[p];
+                    particles_.torque[i] = t;
+                }
+                if (kick_dt > T(0)) {
+                    v[i] += half / m[i] * damping_(f, v[i], m[i]);
+                    energy += m[i] * v[i].squaredNorm();
+                    if constexpr (Rotations) {
+                        const T inertia = particles_.moment_of_inertia(i);
+                        Vector3<T>& w = particles_.angular_velocity[i];
+                        w += half / inertia * damping_(particles_.torque[i], w, inertia);
+                        energy += inertia * w.squaredNorm();
+                    }
+                }
+            }
+            particle_energy_[b] = energy;
+        });
+        T kinetic = T(0);
+        for (std::size_t b = 0; b < block_count(n, particle_block); ++b) kinetic += particle_energy_[b];
+        return kinetic / T(2);
+    }
+
+    // A finite kinetic energy means every velocity is finite, hence every force (a NaN or infinite
+    // force makes the kicked velocity NaN or infinite) and every position (moved by finite
+    // velocities): only a non-finite sum needs the particle-by-particle search.
+    void check_state(T kinetic) {
+        if (!std::isfinite(kinetic)) {
+            for (std::size_t i = 0; i < particles_.size(); ++i) {
+                bool finite = particles_.position[i].allFinite() && particles_.velocity[i].allFinite() &&
+                              particles_.force[i].allFinite();
+                if constexpr (Rotations) finite = finite && particles_.angular_velocity[i].allFinite();
+                if (!finite) {
+                    fail(FailureCause::non_finite_state, i, SimulationFailure::nowhere, "position, velocity or force is NaN or inf");
+                }
             }
         }
         // A passive packing cannot hold more kinetic energy than the boundary put in. Laws that
         // release stored attraction (a cohesive user law with interaction_range > 0) break that
         // premise: set energy_blow_up_factor = +inf to turn the check off for them.
         if (std::isinf(settings_.energy_blow_up_factor)) return;
-        const T kinetic = particles_.kinetic_energy();
         const T budget = settings_.energy_blow_up_factor * (std::max(external_work_, T(0)) + initial_kinetic_energy_) +
                          energy_floor_;
         if (kinetic > budget) {
@@ -466,8 +714,9 @@ private:
     // the cap is the step of the stiffest species pair at an overlap of 5 % of its radius.
     void update_time_step() {
         CriticalTimeStep<T> bound(particles_.mass);
+        const auto shifts = PairLayout<T>::lattice_shifts(cell_);
         for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
-            const Geometry g = geometry(i, j);
+            const Geometry g = geometry(i, j, p, shifts);
             const history_type& history = store_[p];
             // Pairs act from a gap of interaction_range on (0 for the paper's laws): count them
             // from there, and never hand a negative overlap to a law that acts only in contact.
@@ -542,6 +791,18 @@ private:
     T initial_kinetic_energy_ = T(0);  // kinetic + stored elastic energy at step 0 (energy budget)
     T energy_floor_ = T(0);
     std::size_t touching_ = 0;
+    int threads_ = resolve_threads(settings_.threads);
+    bool uniform_pairs_ = false;
+    PairProperties<T> uniform_pair_{};
+    PairLayout<T> layout_;
+    std::vector<Vector3<T>> pair_force_;          // per entry: force on the first particle
+    std::vector<Vector3<T>> pair_torque_first_;   // per entry, rotations only: torques on each particle
+    std::vector<Vector3<T>> pair_torque_second_;
+    std::vector<PairBlock> pair_blocks_;
+    std::vector<T> particle_energy_;              // per particle block: sum m v^2 (+ I w^2)
+    std::vector<std::uint32_t> original_index_;
+    LinkedCells<T> sort_bins_;
+    std::vector<std::uint32_t> new_to_old_, old_to_new_;
 };
 
 }  // namespace powdem

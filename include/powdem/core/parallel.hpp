@@ -1,0 +1,63 @@
+#pragma once
+// Deterministic parallel loops. Work is cut into blocks whose size never depends on the number of
+// threads, each block is processed in index order by one thread, and per-block partial results are
+// combined by the caller in block order: a reduction gives the same bits on 1 or 16 threads.
+// With OpenMP (the powdem::powdem target links it when POWDEM_OPENMP is ON and OpenMP is found)
+// the blocks are shared among threads; without it the loops run serially, with the same results.
+
+#include <algorithm>
+#include <cstddef>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+namespace powdem {
+
+// True when this translation unit was compiled with OpenMP.
+#if defined(_OPENMP)
+inline constexpr bool parallel_available = true;
+#else
+inline constexpr bool parallel_available = false;
+#endif
+
+// The thread count a request resolves to: 0 is OpenMP's default (OMP_NUM_THREADS or the cores),
+// anything without OpenMP is 1.
+[[nodiscard]] inline int resolve_threads(int requested) noexcept {
+#if defined(_OPENMP)
+    return requested > 0 ? requested : omp_get_max_threads();
+#else
+    (void)requested;
+    return 1;
+#endif
+}
+
+// Number of blocks of block_size covering n items.
+[[nodiscard]] constexpr std::size_t block_count(std::size_t n, std::size_t block_size) noexcept {
+    return (n + block_size - 1) / block_size;
+}
+
+// Calls body(block, begin, end) for every block of [0, n), blocks statically shared among
+// `threads` threads (1: serially, no OpenMP region). body must not throw: an exception cannot
+// leave an OpenMP region, so hot loops record a status instead (style.md).
+template <class Body>
+void parallel_blocks(std::size_t n, std::size_t block_size, int threads, Body&& body) noexcept {
+    const std::size_t blocks = block_count(n, block_size);
+    auto one = [&](std::size_t b) {
+        const std::size_t begin = b * block_size;
+        body(b, begin, std::min(n, begin + block_size));
+    };
+#if defined(_OPENMP)
+    if (threads > 1 && blocks > 1) {
+        const long count = static_cast<long>(blocks);
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (long b = 0; b < count; ++b) one(static_cast<std::size_t>(b));
+        return;
+    }
+#else
+    (void)threads;
+#endif
+    for (std::size_t b = 0; b < blocks; ++b) one(b);
+}
+
+}  // namespace powdem

@@ -1,0 +1,156 @@
+// The parallel engine (issue 5): a trajectory is the same to the last bit on 1 and 2 threads, and
+// re-numbering particles in cell order at rebuilds changes only the summation order of each
+// particle's contact forces. The scene has friction, adhesion, plastic contacts, unloading and
+// rebuilds, with and without rotations.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+#include "powdem/contact/coulomb_friction.hpp"
+#include "powdem/contact/elastic_plastic_adhesive.hpp"
+#include "powdem/contact/hertz.hpp"
+#include "powdem/contact/material.hpp"
+#include "powdem/core/parallel.hpp"
+#include "powdem/packing/random_packing.hpp"
+#include "powdem/simulation/simulation.hpp"
+
+using namespace powdem;
+
+namespace {
+
+using Model = ContactModel<ElasticPlasticAdhesive<double>, CoulombFriction<double>>;
+using Sim = Simulation<Model, LocalDamping<double>>;
+using RotatingSim = Simulation<Model, LocalDamping<double>, true>;
+
+// 800 polydisperse Fig. 3 spheres: about 3500 listed pairs, so the pair loop has two blocks of
+// 2048 entries and the particle loops two blocks of 512, and two threads really share the work.
+const Packing<double>& packing() {
+    static const Packing<double> p = [] {
+        PackingRequest<double> request;
+        request.particles = 800;
+        request.relative_density = 0.35;
+        request.radii = {0.8e-4, 1.2e-4};
+        request.seed = 11;
+        return random_loose_packing(request);
+    }();
+    return p;
+}
+
+template <class S>
+S make(int threads, bool reorder) {
+    SimulationSettings<double> settings;
+    settings.mass_scaling = 100.0;  // a ten times longer step: compaction in a few hundred steps
+    settings.threads = threads;
+    settings.reorder_particles = reorder;
+    const Packing<double>& p = packing();
+    return S(Model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3}),
+             SpeciesTable<double>({fig3_material<double>()}), p.cell, p.positions, p.radii, p.species,
+             LocalDamping<double>(0.7), settings);
+}
+
+// Fast compaction to D = 0.60 (plastic contacts, sliding, rebuilds), then 150 steps of unloading
+// at +300 /s (adhesive unloading branches, some snaps).
+template <class S>
+void run_scene(S& sim) {
+    sim.set_velocity_gradient(-3000.0 * Matrix3<double>::Identity());
+    while (sim.relative_density() < 0.60) sim.step();
+    sim.set_velocity_gradient(300.0 * Matrix3<double>::Identity());
+    sim.advance(150);
+}
+
+template <class V>
+bool same_bits(const std::vector<V>& a, const std::vector<V>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(V)) == 0);
+}
+
+template <class S>
+std::size_t count_state(const S& sim, NormalState state) {
+    std::size_t n = 0;
+    sim.for_each_listed_pair([&](std::size_t, std::size_t, const auto&, const auto& h) { n += h.normal.state == state; });
+    return n;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simulation][parallel]", Sim, RotatingSim) {
+    if (!parallel_available) WARN("built without OpenMP: both runs are serial, the test only checks the blocked reductions");
+    TestType one = make<TestType>(1, false);
+    TestType two = make<TestType>(2, false);
+    REQUIRE(two.threads() == (parallel_available ? 2 : 1));
+    run_scene(one);
+    run_scene(two);
+    INFO("steps " << one.step_count() << ", contacts " << one.contacts_in_touch() << ", rebuilds "
+                  << one.neighbours().build_count() << ", unloading " << count_state(one, NormalState::unloading)
+                  << ", detached " << count_state(one, NormalState::detached));
+    // The scene must reach what it is meant to exercise, or bit-identity would prove little.
+    REQUIRE(one.step_count() > 200);
+    REQUIRE(one.neighbours().build_count() > 2);
+    REQUIRE(count_state(one, NormalState::unloading) > 100);
+    REQUIRE(one.contacts().count_active() > 300);
+
+    REQUIRE(two.step_count() == one.step_count());
+    CHECK(same_bits(one.particles().position, two.particles().position));
+    CHECK(same_bits(one.particles().velocity, two.particles().velocity));
+    CHECK(same_bits(one.particles().force, two.particles().force));
+    CHECK(same_bits(one.particles().angular_velocity, two.particles().angular_velocity));
+    CHECK(std::memcmp(one.stress().data(), two.stress().data(), 9 * sizeof(double)) == 0);
+    CHECK(one.contacts_in_touch() == two.contacts_in_touch());
+    CHECK(std::memcmp(one.contacts().histories().data(), two.contacts().histories().data(),
+                      one.contacts().histories().size_bytes()) == 0);
+}
+
+TEST_CASE("Re-numbering particles in cell order leaves the trajectory unchanged but for rounding", "[simulation][parallel]") {
+    Sim plain = make<Sim>(1, false);
+    Sim sorted = make<Sim>(2, true);
+    run_scene(plain);
+    run_scene(sorted);
+    REQUIRE(sorted.step_count() == plain.step_count());
+
+    // The particles really moved: some index is no longer its original one.
+    const auto ids = sorted.original_index();
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < ids.size(); ++i) moved += ids[i] != i;
+    INFO("re-numbered particles: " << moved);
+    REQUIRE(moved > ids.size() / 2);
+    std::vector<std::uint32_t> seen(ids.begin(), ids.end());
+    std::sort(seen.begin(), seen.end());
+    for (std::size_t i = 0; i < seen.size(); ++i) REQUIRE(seen[i] == i);
+
+    // Each pair force is the same to the bit (a swapped pair gives exactly the negated force), so
+    // the runs differ only by the order in which a particle's contact forces are added: relative
+    // rounding of 1e-16 per step, which the chaos of a dense packing amplifies. Over these ~400
+    // steps that stays below 1e-9 of the mean radius in position (measured: ~1e-13).
+    double worst = 0.0;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+        const Vector3<double> d = sorted.particles().position[k] - plain.particles().position[ids[k]];
+        worst = std::max(worst, sorted.cell().minimum_image(d).norm());
+    }
+    INFO("largest position difference " << worst << " m");
+    CHECK(worst < 1e-9 * 1e-4);
+    // Macroscopic state: the same contacts and the same pressure to rounding.
+    CHECK(sorted.contacts_in_touch() == plain.contacts_in_touch());
+    CHECK(sorted.mean_pressure() == Approx(plain.mean_pressure()).epsilon(1e-9));
+}
+
+TEST_CASE("A model without friction or adhesion stores and computes nothing for them", "[simulation][parallel]") {
+    using Plain = ContactModel<Hertz<double>>;
+    STATIC_REQUIRE(std::is_empty_v<Plain::history_type>);
+    STATIC_REQUIRE_FALSE(Plain::has_tangential);
+    STATIC_REQUIRE(sizeof(ContactModel<Hertz<double>, CoulombFriction<double>>::history_type) == 3 * sizeof(double));
+    Material<double> hard = fig3_material<double>();
+    hard.yield_stress = std::numeric_limits<double>::infinity();
+    hard.work_of_adhesion = 0.0;
+    const Packing<double>& p = packing();
+    Simulation<Plain, LocalDamping<double>> sim(Plain{}, SpeciesTable<double>({hard}), p.cell, p.positions, p.radii,
+                                                p.species, LocalDamping<double>(0.7));
+    sim.set_velocity_gradient(-3000.0 * Matrix3<double>::Identity());
+    sim.advance(100);
+    INFO("listed pairs " << sim.neighbours().num_pairs());
+    REQUIRE(sim.neighbours().num_pairs() > 0);
+    CHECK(sim.contacts().storage_bytes() == 0);
+}
