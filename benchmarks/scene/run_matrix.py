@@ -6,7 +6,8 @@
         [--threads 1 2] [--particle-steps 2e7] [--repeat 1] [--cache-dir DIR]
 
 Each configuration runs --repeat times (interleaved, so that a burst of load on the shared machine
-hits every configuration alike) and the median wall time is reported with min and max. The timed
+hits every configuration alike) and the median wall time is reported with min and max, beside
+the CPU time of all threads per particle-step (the steadier figure on a loaded machine). The timed
 steps per run are --particle-steps / N (at least 200), the warm-up min(1000, steps / 2).
 Compacted packings are cached by the benchmark itself (--cache-dir), so the first pass is slower.
 """
@@ -20,7 +21,7 @@ import sys
 import tempfile
 
 FIELDS = ["law", "particles", "density_target", "threads", "steps", "us_per_particle_step",
-          "us_min", "us_max", "ns_per_contact_step", "coordination", "mean_pressure_mpa",
+          "us_min", "us_max", "cpu_us_per_particle_step", "ns_per_contact_step", "coordination", "mean_pressure_mpa",
           "neighbour_rebuilds", "peak_rss_bytes_per_particle", "repeats"]
 
 
@@ -76,6 +77,7 @@ def main():
         rows.append({
             "law": c[0], "particles": c[1], "density_target": c[2], "threads": c[3], "steps": med["steps"],
             "us_per_particle_step": statistics.median(us), "us_min": min(us), "us_max": max(us),
+            "cpu_us_per_particle_step": med.get("cpu_us_per_particle_step", float("nan")),
             "ns_per_contact_step": med["ns_per_contact_step"], "coordination": med["coordination"],
             "mean_pressure_mpa": med["mean_pressure_pa"] / 1e6, "neighbour_rebuilds": med["neighbour_rebuilds"],
             "peak_rss_bytes_per_particle": med["peak_rss_bytes_per_particle"], "repeats": len(js)})
@@ -89,12 +91,12 @@ def main():
     with open(a.out + ".md", "w") as f:
         if machine:
             f.write("Machine: %s, %d logical CPUs, %s\n\n" % (machine["cpu"], machine["logical_cpus"], machine["compiler"]))
-        f.write("| law | N | D | threads | us/particle-step (min-max) | ns/contact-step | Z | P [MPa] | rebuilds | RSS B/particle |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        f.write("| law | N | D | threads | us/particle-step (min-max) | CPU us/particle-step | ns/contact-step | Z | P [MPa] | rebuilds | RSS B/particle |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
-            f.write("| %s | %d | %.2f | %d | %.4f (%.4f-%.4f) | %.1f | %.2f | %.0f | %d | %.0f |\n" % (
+            f.write("| %s | %d | %.2f | %d | %.4f (%.4f-%.4f) | %.4f | %.1f | %.2f | %.0f | %d | %.0f |\n" % (
                 r["law"], r["particles"], r["density_target"], r["threads"], r["us_per_particle_step"], r["us_min"],
-                r["us_max"], r["ns_per_contact_step"], r["coordination"], r["mean_pressure_mpa"],
+                r["us_max"], r["cpu_us_per_particle_step"], r["ns_per_contact_step"], r["coordination"], r["mean_pressure_mpa"],
                 r["neighbour_rebuilds"], r["peak_rss_bytes_per_particle"]))
     print("wrote %s.csv, %s.md, %s.json" % (a.out, a.out, a.out), file=sys.stderr)
 

@@ -123,8 +123,9 @@ TEST_CASE("Re-numbering particles in cell order leaves the trajectory unchanged 
 
     // Each pair force is the same to the bit (a swapped pair gives exactly the negated force), so
     // the runs differ only by the order in which a particle's contact forces are added: relative
-    // rounding of 1e-16 per step, which the chaos of a dense packing amplifies. Over these ~400
-    // steps that stays below 1e-9 of the mean radius in position (measured: ~1e-13).
+    // rounding of 1e-16 per step, which the chaos of a dense packing amplifies. Over these ~1000
+    // steps it must stay below 1e-9 of the mean radius (1e-13 m); measured: 2.4e-17 m, so the
+    // bound leaves four decades for other compilers and flags.
     double worst = 0.0;
     for (std::size_t k = 0; k < ids.size(); ++k) {
         const Vector3<double> d = sorted.particles().position[k] - plain.particles().position[ids[k]];

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
@@ -81,9 +82,15 @@ public:
         // Squared lengths, and one square root per step while sticking: the force loop's cost
         // is in its square roots and divisions.
         const T length2 = xi.squaredNorm();
-        xi -= n.dot(xi) * n;  // rotate into the current plane, keeping the length
-        const T projected2 = xi.squaredNorm();
-        if (projected2 > T(0)) xi *= std::sqrt(length2 / projected2);
+        const T out_of_plane = n.dot(xi);
+        xi -= out_of_plane * n;  // rotate into the current plane, keeping the length
+        // The length is restored by sqrt(length2 / projected2) = 1 / sqrt(1 - d^2 / length2),
+        // d = n.xi. For d^2 <= eps/2 length2 that factor rounds to 1: skip it. A slowly turning
+        // contact (any quasi-static run) is always there.
+        if (out_of_plane * out_of_plane > T(0.5) * std::numeric_limits<T>::epsilon() * length2) {
+            const T projected2 = xi.squaredNorm();
+            if (projected2 > T(0)) xi *= std::sqrt(length2 / projected2);
+        }
         xi += increment - n.dot(increment) * n;
         const T k = stiffness(normal, pair);
         Vector3<T> force = -k * xi;

@@ -206,12 +206,14 @@ public:
             return std::numeric_limits<T>::infinity();
         const Matrix3<T>& h = cell.matrix();
         const Matrix3<T>& h_inv = cell.inverse_matrix();
+        // The two largest squared displacements, then two square roots: the same u1, u2 as
+        // comparing |u| (sqrt is monotone and correctly rounded), without a root per particle.
         T u1 = T(0);
         T u2 = T(0);
         for (std::size_t i = 0; i < positions.size(); ++i) {
             Vector3<T> ds = h_inv * positions[i] - reference_[i];
             for (int k = 0; k < 3; ++k) ds[k] -= detail::round_nearest(ds[k]);
-            const T u = (h * ds).norm();
+            const T u = (h * ds).squaredNorm();
             if (!std::isfinite(u)) return std::numeric_limits<T>::quiet_NaN();
             if (u > u1) {
                 u2 = u1;
@@ -220,6 +222,8 @@ public:
                 u2 = u;
             }
         }
+        u1 = std::sqrt(u1);
+        u2 = std::sqrt(u2);
         const Matrix3<T> g = reference_cell_ * h_inv;  // G = H0 H^-1 = F^-1
         const T g_norm = std::max(T(1), Eigen::JacobiSVD<Matrix3<T>>(g).singularValues()[0]);
         return (g_norm - T(1)) * max_interaction_ + g_norm * (u1 + u2);

@@ -491,6 +491,9 @@ private:
                                                                                       : FailureCause::neighbour_failure;
             fail(cause, u.particle, SimulationFailure::nowhere, std::string(to_string(u.status)));
         }
+        // Before anything can fail below: the per-entry arrays must match the list a caught
+        // failure leaves behind (for_each_contact reads them).
+        rebuild_layout();
         ContactSyncReport report;
         if constexpr (reorderable) {
             report = reorder ? store_.sync(list_, old_to_new_) : store_.sync(list_);
@@ -506,15 +509,10 @@ private:
                  std::to_string(report.dropped_active) +
                      " touching contacts left the neighbour list: the law's interaction range is too short");
         }
-        rebuild_layout();
     }
 
     void rebuild_layout() {
         const std::size_t bad = layout_.build(list_, cell_, particles_.position);
-        if (bad != PairLayout<T>::no_entry) {
-            fail(FailureCause::neighbour_failure, layout_.first()[bad], list_.neighbours()[bad],
-                 "a listed pair is more than one cell apart (positions not wrapped)");
-        }
         const std::size_t pairs = list_.num_pairs();
         pair_force_.resize(pairs);
         if constexpr (Rotations) {
@@ -523,6 +521,10 @@ private:
         }
         pair_blocks_.resize(std::max<std::size_t>(1, block_count(pairs, pair_block)));
         particle_energy_.resize(std::max<std::size_t>(1, block_count(particles_.size(), particle_block)));
+        if (bad != PairLayout<T>::no_entry) {
+            fail(FailureCause::neighbour_failure, layout_.first()[bad], list_.neighbours()[bad],
+                 "a listed pair is more than one cell apart (positions not wrapped)");
+        }
     }
 
     struct PairBlock {
