@@ -188,6 +188,16 @@ def case_resume(a):
     check((ref / "history.csv").read_text() == (cut / "history.csv").read_text(), "and so does history.csv")
 
 
+def case_threads(a):
+    one, two = a.dir / "one", a.dir / "two"
+    run(a.exe, one, "--threads", "1", "--no-plot")
+    run(a.exe, two, "--threads", "2", "--no-plot")
+    # The engine sums forces per particle in a fixed order whatever the thread count: the two
+    # runs are the same run, number for number.
+    check(without_timing(summary(one)) == without_timing(summary(two)), "2 threads give the 1-thread summary exactly")
+    check((one / "history.csv").read_text() == (two / "history.csv").read_text(), "and the same history.csv")
+
+
 def case_compacted_reuse(a):
     first, reused, alone = a.dir / "first", a.dir / "reused", a.dir / "alone"
     ckpt = a.dir / "compacted.ckpt"
@@ -291,7 +301,7 @@ def main():
     cases = {"isostatic": case_isostatic, "closed_die_proportional": lambda a: case_closed_die(a, "proportional"),
              "closed_die_non_proportional": lambda a: case_closed_die(a, "non-proportional"), "composite": case_composite,
              "cohesionless": case_cohesionless, "elastic": case_elastic, "resume": case_resume,
-             "compacted_reuse": case_compacted_reuse, "bad_input": case_bad_input, "sweep": case_sweep,
+             "compacted_reuse": case_compacted_reuse, "threads": case_threads, "bad_input": case_bad_input, "sweep": case_sweep,
              "float": case_float}
     cases[a.case](a)
     if failures:

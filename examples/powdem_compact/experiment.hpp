@@ -179,6 +179,9 @@ public:
         settings_.time_step_safety = T(s_.time_step_safety);
         settings_.skin_ratio = T(s_.skin);
         settings_.max_overlap_ratio = T(s_.max_overlap_ratio);
+        settings_.threads = s_.threads;  // bit-identical results for any count (the engine's fixed-order gather)
+        // Particles re-numbered in cell order at rebuilds: cache-friendly at large N (benchmarks/scene).
+        settings_.reorder_particles = true;
         pair_ = species_->checked_pair(0, 0, T(s_.radius), T(s_.radius));
     }
 

@@ -22,9 +22,6 @@
 #if !defined(_WIN32)
 #include <sys/wait.h>
 #endif
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <CLI/CLI.hpp>
 
@@ -153,9 +150,7 @@ int main(int argc, char** argv) {
         const int code = app.exit(e);
         return code == 0 ? exit_ok : exit_usage;
     }
-#ifdef _OPENMP
-    omp_set_num_threads(s.threads);
-#else
+#ifndef _OPENMP
     if (s.threads > 1) std::fprintf(stderr, "powdem-compact: built without OpenMP: --threads %d runs on 1 thread\n", s.threads);
 #endif
     try {
