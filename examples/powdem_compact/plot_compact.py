@@ -36,7 +36,7 @@ def main():
     out = Path(sys.argv[1])
     rows = read_history(out / "history.csv")
     summary = json.loads((out / "summary.json").read_text())
-    colours = {"gas": "0.6", "compaction": "C0", "unloading": "C1", "tension": "C3"}
+    colours = {"gas": "0.6", "compaction": "C0", "unloading": "C1", "settle": "C2", "tension": "C3"}
 
     fig, (ax, inset) = plt.subplots(1, 2, figsize=(10, 4.2))
     for stage, colour in colours.items():
@@ -48,8 +48,10 @@ def main():
     ax.set_ylabel("mean pressure P (MPa)")
     ax.set_title(f"{summary['experiment']}: D0 = {summary['relative_density_initial']:.3f} (Fig. 4)")
     ax.legend()
-    # The unloaded end at the scale of the tensile strength.
-    tail = [r for r in rows if r["stage"] in ("unloading", "tension") and abs(r["mean_pressure"]) < 0.02 * summary["compaction_pressure"]]
+    # The unloaded end at the scale of the tensile strength: |P| below a few pf.
+    pf = summary.get("tensile_failure_pressure") or 0.0
+    scale = max(4 * pf, 1e-4 * summary["compaction_pressure"])
+    tail = [r for r in rows if r["stage"] in ("unloading", "settle", "tension") and abs(r["mean_pressure"]) < scale]
     if tail:
         inset.set_xlim(min(r["relative_density"] for r in tail), max(r["relative_density"] for r in tail))
         lo = min(r["mean_pressure"] for r in tail) / 1e6

@@ -338,7 +338,7 @@ def report(args):
              "| set | D0 | e_u | e_u/e0u | Eq. 21/Eq. 18 | c-bar | Z0 | Delta Z | a/a0 | Eq. 20 | pf/p0 | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     iso = [r for r in rows if r["experiment"] == "isostatic" and num(r, "hard_fraction") == 0]
-    for r in sorted(iso, key=lambda r: (r["material"], num(r, "relative_density_initial"), num(r, "work_of_adhesion"))):
+    for r in sorted(iso, key=lambda r: (r["material"], round(num(r, "relative_density_initial"), 2), num(r, "work_of_adhesion"))):
         if num(r, "work_of_adhesion") != 0.5:
             continue
         e18 = num(r, "springback_eq18")
@@ -361,7 +361,7 @@ def report(args):
     if die:
         lines += ["", "### Closed die (Fig. 3 material, w = 0.5 J/m^2)", "",
                   "| D0 | unloading | axial | transverse | axial/transverse | e_u (bulk) | Delta Z |", "|---|---|---|---|---|---|---|"]
-        for r in sorted(die, key=lambda r: (num(r, "relative_density_initial"), r["unloading"])):
+        for r in sorted(die, key=lambda r: (round(num(r, "relative_density_initial"), 2), r["unloading"])):
             lines.append(f"| {num(r, 'relative_density_initial'):.2f} | {r['unloading']} | {f3(num(r, 'springback_axial'))} | "
                          f"{f3(num(r, 'springback_transverse'))} | {f3(num(r, 'springback_axial_over_transverse'))} | "
                          f"{f3(num(r, 'springback'))} | {f3(num(r, 'contact_loss'))} |")
@@ -369,7 +369,7 @@ def report(args):
     if comp:
         lines += ["", "### Composites (hard particles 10 x E, w = 0.5 J/m^2)", "",
                   "| D0 | f2 | Phi2 | e_u | e_u / homogeneous | pf/p0 | pf / homogeneous |", "|---|---|---|---|---|---|---|"]
-        for r in sorted(comp, key=lambda r: (num(r, "relative_density_initial"), num(r, "hard_fraction"))):
+        for r in sorted(comp, key=lambda r: (round(num(r, "relative_density_initial"), 2), num(r, "hard_fraction"))):
             ref = [h for h in iso if h["material"] == "fig3" and num(h, "work_of_adhesion") == 0.5
                    and abs(num(h, "relative_density_initial") - num(r, "relative_density_initial")) < 0.01]
             e0 = num(ref[0], "springback") if ref else float("nan")
