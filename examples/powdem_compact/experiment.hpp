@@ -318,10 +318,9 @@ private:
         return l.diagonal().sum() < 0 ? -big : big;
     }
 
-    double taper() const {  // the unloading's rate fraction
-        const double f = double(sim_->mean_pressure()) / (0.1 * d_.pressure_d0);
-        return std::clamp(f, s_.final_rate_factor, 1.0);
-    }
+    // The rate fraction of unloading (load = P) and tension (load = -P): in proportion to the load
+    // below 0.1 P0, between final_rate_factor and 1.
+    double taper(double load) const { return std::clamp(load / (0.1 * d_.pressure_d0), s_.final_rate_factor, 1.0); }
 
     // The velocity gradient of the current stage (model.md section 8).
     powdem::Matrix3<T> controller() {
@@ -332,7 +331,7 @@ private:
                                     : powdem::isostatic(T(-rate * s_.gas_rate_factor)))(*sim_);
         case compaction: return (s_.closed_die() ? powdem::closed_die(T(-rate)) : powdem::isostatic(T(-rate)))(*sim_);
         case unloading: {
-            const T e0 = T(rate * taper());
+            const T e0 = T(rate * taper(double(sim_->mean_pressure())));
             if (!s_.closed_die()) return powdem::isostatic(e0)(*sim_);
             if (s_.unloading == "proportional") return powdem::ProportionalUnloading<T>(e0)(*sim_);  // Eq. 22
             powdem::NonProportionalUnloading<T> eq23(e0);                                       // Eq. 23
@@ -346,8 +345,7 @@ private:
             // The tension runs at the slow rate while |P| is small and, like the unloading, in
             // proportion to |P| above 0.1 final_rate_factor P0: strongly adhesive compacts (w = 5-50,
             // pf up to 50 MPa) fail only after a few per cent of strain, at the same inertial number.
-            const double f = -double(sim_->mean_pressure()) / (0.1 * d_.pressure_d0);
-            return powdem::isostatic(T(rate * std::clamp(f, s_.final_rate_factor, 1.0)))(*sim_);
+            return powdem::isostatic(T(rate * taper(-double(sim_->mean_pressure()))))(*sim_);
         }
         }
     }
