@@ -35,6 +35,11 @@ option(POWDEM_OPENMP "Run the force and integration loops on several threads wit
 option(POWDEM_INSTALL "Generate powdem's install rules and package files" ${PROJECT_IS_TOP_LEVEL})
 option(POWDEM_SANITIZE "Build tests/examples/benchmarks with ASan+UBSan (never the installed target)" OFF)
 option(POWDEM_WERROR "Treat warnings as errors in powdem's own tests/examples/benchmarks" OFF)
+# powdem is header-only: the instruction set is its user's choice, never set by the installed
+# target. Its own tests, examples and benchmarks are built for this machine (they run where they
+# are built): the contact lanes need SIMD selects (SSE4.2, AVX2, AVX-512; contact_lanes.hpp).
+set(POWDEM_ARCH "native" CACHE STRING
+    "-march value (with -ffp-contract=off) for powdem's own tests/examples/benchmarks (empty: the compiler's default, baseline x86-64)")
 option(POWDEM_TEST_STANDALONE_EXAMPLES
        "CTest also builds examples/ standalone against the installed package (label package)" ON)
 

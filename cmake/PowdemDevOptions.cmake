@@ -11,6 +11,8 @@
 #   (bounds-checked std::vector::operator[] etc.; ABI-compatible with code built without it).
 #   Optimisation is left to the build type (scripts/test uses Debug with -Og -g1).
 # POWDEM_WERROR=ON: -Werror.
+# POWDEM_ARCH=<cpu> (default native): -march=<cpu> -ffp-contract=off; empty for the compiler's
+#   default (baseline x86-64: SSE2, where the contact lanes are not used).
 
 include_guard(GLOBAL)
 
@@ -27,6 +29,18 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
   if(POWDEM_WERROR)
     list(APPEND POWDEM_DEV_COMPILE_OPTIONS -Werror)
+  endif()
+  if(POWDEM_ARCH)
+    include(CheckCXXCompilerFlag)
+    check_cxx_compiler_flag("-march=${POWDEM_ARCH}" POWDEM_HAVE_MARCH_FLAG)
+    if(POWDEM_HAVE_MARCH_FLAG)
+      # No fused multiply-adds: every operation rounds as on baseline x86-64, so a trajectory is
+      # the same to the bit on any build (the SIMD lanes change the speed, not the numbers), and
+      # the ulp-level tests of the laws see the arithmetic they were written for.
+      list(APPEND POWDEM_DEV_COMPILE_OPTIONS "-march=${POWDEM_ARCH}" -ffp-contract=off)
+    else()
+      message(WARNING "powdem: the compiler refuses -march=${POWDEM_ARCH} (POWDEM_ARCH); building for its default")
+    endif()
   endif()
   if(POWDEM_SANITIZE)
     set(_powdem_sanitizers -fsanitize=address,undefined)

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "powdem/contact/concepts.hpp"
+#include "powdem/contact/contact_lanes.hpp"
 #include "powdem/contact/no_law.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
@@ -78,6 +79,15 @@ struct CombinedHistory<NormalHistory, TangentialHistory, true> {
     static inline TangentialHistory tangential{};
 };
 
+template <class H>
+bool whole_history_active(const H& h) noexcept {
+    if constexpr (requires { h.active(); }) {
+        return h.active();
+    } else {
+        return false;  // both parts empty
+    }
+}
+
 }  // namespace detail
 
 template <NormalLaw Normal, TangentialLaw Tangential = NoTangentialForce<typename Normal::scalar_type>>
@@ -89,6 +99,12 @@ public:
     using tangential_law = Tangential;
     using history_type = detail::CombinedHistory<typename Normal::history_type, typename Tangential::history_type>;
     static constexpr bool has_tangential = !std::is_same_v<Tangential, NoTangentialForce<scalar_type>>;
+
+    // The model evaluates lanes of contacts at once (contact_lanes.hpp), and the engine calls
+    // evaluate_lanes instead of evaluate per contact: when the tangential law has a lane kernel (or
+    // there is none). A normal law without one (the state machines of the elastic-plastic laws) is
+    // then evaluated lane by lane inside evaluate_lanes.
+    static constexpr bool has_lane_kernel = LaneScalar<scalar_type> && (!has_tangential || LaneTangentialLaw<Tangential>);
 
     explicit ContactModel(Normal normal = Normal{}, Tangential tangential = Tangential{})
         : normal_(std::move(normal)), tangential_(std::move(tangential)) {}
@@ -105,6 +121,37 @@ public:
             out.tangential = tangential_.evaluate(k.normal, k.tangential_increment, out.normal, pair, history.tangential);
         }
         return out;
+    }
+
+    // evaluate() for every lane of c; history(k) is lane k's history_type and pair(k) its
+    // PairProperties (k < c.size).
+    template <class HistoryOf, class PairOf>
+        requires has_lane_kernel
+    void evaluate_lanes(ContactLanes<scalar_type>& c, HistoryOf&& history, PairOf&& pair) const noexcept {
+        if constexpr (LaneNormalLaw<Normal>) {
+            normal_.evaluate_lanes(c);
+        } else {
+            c.normal_force.fill(scalar_type(0));
+            c.contact_radius.fill(scalar_type(0));
+            c.touching.fill(scalar_type(0));
+            for (int k = 0; k < c.size; ++k) {
+                history_type& h = history(k);
+                const PairProperties<scalar_type> p = pair(k);
+                // As the engine's scalar loop: a pair out of range with nothing recorded is not evaluated.
+                if (c.overlap[k] < -normal_.interaction_range(p) && !detail::whole_history_active(h)) continue;
+                const NormalResponse<scalar_type> r = normal_.evaluate(c.overlap[k], p, h.normal);
+                c.normal_force[k] = r.force;
+                c.contact_radius[k] = r.contact_radius;
+                c.touching[k] = in_contact(r.state) ? scalar_type(1) : scalar_type(0);
+            }
+        }
+        if constexpr (has_tangential) {
+            tangential_.evaluate_lanes(c, [&](int k) -> typename Tangential::history_type& { return history(k).tangential; });
+        } else {
+            c.tangential_x.fill(scalar_type(0));
+            c.tangential_y.fill(scalar_type(0));
+            c.tangential_z.fill(scalar_type(0));
+        }
     }
 
     // The larger of the normal and tangential stiffness, for the critical time step.

@@ -28,7 +28,9 @@ public:
     [[nodiscard]] Vector3<T> operator()(const Vector3<T>& force, const Vector3<T>& velocity, T) const noexcept {
         Vector3<T> out;
         for (int k = 0; k < 3; ++k) {
-            const T sign = velocity[k] > T(0) ? T(1) : (velocity[k] < T(0) ? T(-1) : T(0));
+            // sgn(v) without a branch: the sign of a fluctuating velocity is a coin toss per step,
+            // and a mispredicted branch costs more than the rest of the kick.
+            const T sign = T(static_cast<int>(velocity[k] > T(0)) - static_cast<int>(velocity[k] < T(0)));
             out[k] = force[k] - alpha_ * std::abs(force[k]) * sign;
         }
         return out;

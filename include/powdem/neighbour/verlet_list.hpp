@@ -64,6 +64,7 @@
 #include "powdem/cell/detail/round_nearest.hpp"
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/core/error.hpp"
+#include "powdem/core/parallel.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/neighbour/linked_cells.hpp"
 
@@ -200,38 +201,45 @@ public:
 
     // The left side of the rebuild criterion (header comment): +inf if there is no build to compare
     // with or the particle count changed, NaN if a position is not finite. Does not change the list.
-    T displacement_bound(const PeriodicCell<T>& cell,
-                         std::type_identity_t<std::span<const Vector3<T>>> positions) const {
+    // threads > 1 shares the particles among OpenMP threads (core/parallel.hpp); the bound is the
+    // same for every count (a maximum does not depend on the order it is taken in).
+    T displacement_bound(const PeriodicCell<T>& cell, std::type_identity_t<std::span<const Vector3<T>>> positions,
+                         int threads = 1) const {
         if (build_count_ == 0 || positions.size() != reference_.size())
             return std::numeric_limits<T>::infinity();
         const Matrix3<T>& h = cell.matrix();
         const Matrix3<T>& h_inv = cell.inverse_matrix();
         // The two largest squared displacements, then two square roots: the same u1, u2 as
         // comparing |u| (sqrt is monotone and correctly rounded), without a root per particle.
-        T u1 = T(0);
-        T u2 = T(0);
-        for (std::size_t i = 0; i < positions.size(); ++i) {
-            Vector3<T> ds = h_inv * positions[i] - reference_[i];
-            for (int k = 0; k < 3; ++k) ds[k] -= detail::round_nearest(ds[k]);
-            const T u = (h * ds).squaredNorm();
-            if (!std::isfinite(u)) return std::numeric_limits<T>::quiet_NaN();
-            if (u > u1) {
-                u2 = u1;
-                u1 = u;
-            } else if (u > u2) {
-                u2 = u;
+        constexpr std::size_t block = 4096;
+        top_two_.assign(block_count(positions.size(), block), TopTwo{});
+        parallel_blocks(positions.size(), block, threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
+            TopTwo t;
+            for (std::size_t i = begin; i < end; ++i) {
+                Vector3<T> ds = h_inv * positions[i] - reference_[i];
+                for (int k = 0; k < 3; ++k) ds[k] -= detail::round_nearest(ds[k]);
+                const T u = (h * ds).squaredNorm();
+                t.finite = t.finite && std::isfinite(u);
+                t.add(u);
             }
+            top_two_[b] = t;
+        });
+        TopTwo all;
+        for (const TopTwo& t : top_two_) {
+            if (!t.finite) return std::numeric_limits<T>::quiet_NaN();
+            all.add(t.u1);
+            all.add(t.u2);
         }
-        u1 = std::sqrt(u1);
-        u2 = std::sqrt(u2);
+        const T u1 = std::sqrt(all.u1);
+        const T u2 = std::sqrt(all.u2);
         const Matrix3<T> g = reference_cell_ * h_inv;  // G = H0 H^-1 = F^-1
         const T g_norm = std::max(T(1), Eigen::JacobiSVD<Matrix3<T>>(g).singularValues()[0]);
         return (g_norm - T(1)) * max_interaction_ + g_norm * (u1 + u2);
     }
 
-    bool needs_rebuild(const PeriodicCell<T>& cell,
-                       std::type_identity_t<std::span<const Vector3<T>>> positions) const {
-        return !(displacement_bound(cell, positions) <= skin_ - rounding_allowance(cell));
+    bool needs_rebuild(const PeriodicCell<T>& cell, std::type_identity_t<std::span<const Vector3<T>>> positions,
+                       int threads = 1) const {
+        return !(displacement_bound(cell, positions, threads) <= skin_ - rounding_allowance(cell));
     }
 
     std::size_t num_particles() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
@@ -254,6 +262,20 @@ public:
     const Eigen::Vector3i& bin_counts() const noexcept { return bins_.bin_counts(); }
 
 private:
+    // The two largest squared displacements of a block of particles (displacement_bound).
+    struct TopTwo {
+        T u1 = T(0), u2 = T(0);
+        bool finite = true;
+        void add(T u) noexcept {
+            if (u > u1) {
+                u2 = u1;
+                u1 = u;
+            } else if (u > u2) {
+                u2 = u;
+            }
+        }
+    };
+
     // Positions carry an absolute rounding error of a few ulps of the cell size, and the list was
     // built from rounded distances: keep that much of the skin in reserve.
     T rounding_allowance(const PeriodicCell<T>& cell) const noexcept {
@@ -274,6 +296,7 @@ private:
     std::uint64_t build_count_ = 0;
     Matrix3<T> reference_cell_ = Matrix3<T>::Identity();
     std::vector<Vector3<T>> reference_;  // fractional coordinates at the last build
+    mutable std::vector<TopTwo> top_two_;  // scratch of displacement_bound, kept to avoid a per-step allocation
     std::vector<std::size_t> offsets_;
     std::vector<index_type> neighbours_;
     std::vector<std::size_t> previous_offsets_;

@@ -21,6 +21,7 @@
 
 #include "powdem/cell/affine_deformation.hpp"
 #include "powdem/cell/periodic_cell.hpp"
+#include "powdem/contact/contact_lanes.hpp"
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/species_table.hpp"
@@ -51,6 +52,12 @@ concept SimulationContactModel = requires(const M& m, const ContactKinematics<ty
     { m.interaction_range(pair) } -> std::convertible_to<typename M::scalar_type>;
     { M::has_tangential } -> std::convertible_to<bool>;
 };
+
+namespace detail {
+// Models that evaluate lanes of contacts at once (ContactModel of lane-capable laws).
+template <class M>
+inline constexpr bool has_lane_kernel = lanes_vectorise && requires { requires M::has_lane_kernel; };
+}  // namespace detail
 
 template <Real T>
 struct SimulationSettings {
@@ -479,7 +486,7 @@ private:
                 fail(FailureCause::neighbour_failure, SimulationFailure::nowhere, SimulationFailure::nowhere,
                      std::string(to_string(NeighbourStatus::cell_too_small)));
             }
-            if (!list_.needs_rebuild(cell_, particles_.position)) return;  // also true for a NaN position
+            if (!list_.needs_rebuild(cell_, particles_.position, threads_)) return;  // also true for a NaN position
         }
         wrap_positions();
         const bool reorder = settings_.reorder_particles && list_.build_count() > 0;
@@ -534,14 +541,65 @@ private:
         std::size_t bad_i = SimulationFailure::nowhere, bad_j = SimulationFailure::nowhere;
     };
 
-    // Forces of every listed pair into pair_force_ (on the first particle), the Love-Weber sum and
-    // the contact count; then every particle's force, gathered. With dt > 0 the gather also does
-    // the second half kick and returns the kinetic energy (dt = 0: no kick, returns 0).
-    T compute_forces(T kick_dt = T(0)) {
-        const std::size_t pairs = list_.num_pairs();
+    using Lanes = ContactLanes<T>;
+    using Column = typename Lanes::Column;
+    static constexpr int lane_width = Lanes::width;
+
+    // Stage 2 of pair_forces_of_block: |branch|^2, the unit normal and the overlap of every lane.
+    static void lane_normals(const Column& bx, const Column& by, const Column& bz, const Column& radius_sum,
+                                                Lanes& c, Column& distance2) noexcept {
+        for (int k = 0; k < lane_width; ++k) distance2[k] = bx[k] * bx[k] + by[k] * by[k] + bz[k] * bz[k];
+        Column distance = distance2;
+        sqrt_lanes<T>(distance);
+        for (int k = 0; k < lane_width; ++k) {
+            const bool apart = distance[k] > T(0);
+            const T inverse = T(1) / distance[k];
+            const T ux = bx[k] * inverse, uy = by[k] * inverse, uz = bz[k] * inverse;
+            c.normal_x[k] = lane_select(apart, ux, T(1));
+            c.normal_y[k] = lane_select(apart, uy, T(0));
+            c.normal_z[k] = lane_select(apart, uz, T(0));
+            c.overlap[k] = radius_sum[k] - distance[k];
+        }
+    }
+
+    // Stage 4: the force on the first particle of every lane (0 out of touch) and h / min(r).
+    static void lane_forces(const Lanes& c, const Column& radius_min, Column& fx, Column& fy, Column& fz,
+                                               Column& ratio) noexcept {
+        for (int k = 0; k < lane_width; ++k) {
+            const bool touching = c.touching[k] > T(0);
+            const T gx = -c.normal_force[k] * c.normal_x[k] + c.tangential_x[k];
+            const T gy = -c.normal_force[k] * c.normal_y[k] + c.tangential_y[k];
+            const T gz = -c.normal_force[k] * c.normal_z[k] + c.tangential_z[k];
+            const T q = c.overlap[k] / radius_min[k];
+            fx[k] = lane_select(touching, gx, T(0));
+            fy[k] = lane_select(touching, gy, T(0));
+            fz[k] = lane_select(touching, gz, T(0));
+            ratio[k] = lane_select(touching, q, T(0));
+        }
+    }
+
+    // Sum over the lanes of branch x (-force), Eq. 15's sum for these contacts.
+    static Matrix3<T> lane_virial(const Column& bx, const Column& by, const Column& bz, const Column& fx, const Column& fy,
+                                  const Column& fz) noexcept {
+        const Column* branch[3] = {&bx, &by, &bz};
+        const Column* force[3] = {&fx, &fy, &fz};
+        Matrix3<T> m;
+        for (int a = 0; a < 3; ++a)
+            for (int e = 0; e < 3; ++e) m(a, e) = -lane_dot<T>(*branch[a], *force[e]);
+        return m;
+    }
+
+    static std::size_t lane_count(const Column& touching) noexcept {
+        std::size_t n = 0;
+        for (int k = 0; k < lane_width; ++k) n += static_cast<std::size_t>(touching[k] > T(0));
+        return n;
+    }
+
+    // Entries [begin, end) of the list: pair forces into pair_force_ (and torques), their stress
+    // sum, contact count and worst overlap.
+    PairBlock pair_forces_of_block(std::size_t begin, std::size_t end) {
         const T range = list_.interaction_range();
         const T dt = time_step_;
-        const T max_ratio = settings_.max_overlap_ratio;
         const auto shifts = PairLayout<T>::lattice_shifts(cell_);
         const Vector3<T>* x = particles_.position.data();
         const Vector3<T>* v = particles_.velocity.data();
@@ -552,70 +610,155 @@ private:
         Vector3<T>* out = pair_force_.data();
         const Matrix3<T> l = velocity_gradient_;
 
-        parallel_blocks(pairs, pair_block, threads_, [&](std::size_t b, std::size_t begin, std::size_t end) {
-            PairBlock block;
-            for (std::size_t p = begin; p < end; ++p) {
+        PairBlock block;
+        Lanes c;
+        Column bx, by, bz, radius_sum, radius_min, relative_x, relative_y, relative_z;
+        if (uniform_pairs_) {
+            c.effective_radius.fill(uniform_pair_.effective_radius);
+            c.effective_modulus.fill(uniform_pair_.effective_modulus);
+        }
+        for (std::size_t start = begin; start < end; start += lane_width) {
+            const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
+            c.size = n;
+            // Stage 1, per entry: branch vector through the image fixed at the build, and the
+            // relative velocity of the first particle's contact point, fluctuations plus the affine
+            // field across the branch (the image of j moves with L (x_i + branch)).
+            for (int k = 0; k < n; ++k) {
+                const std::size_t p = start + static_cast<std::size_t>(k);
                 const std::size_t i = first[p], j = second[p];
                 const Vector3<T> branch = (x[j] - x[i]) + shifts[image[p]];
-                const T d2 = branch.squaredNorm();
-                const T reach = r[i] + r[j] + range;
-                history_type& history = store_[p];
-                if (d2 > reach * reach && !history_is_active(history)) {  // out of range: no law call
-                    out[p].setZero();
-                    if constexpr (Rotations) {
-                        pair_torque_first_[p].setZero();
-                        pair_torque_second_[p].setZero();
-                    }
-                    continue;
-                }
-                const T distance = std::sqrt(d2);
-                const Vector3<T> normal = distance > T(0) ? Vector3<T>(branch * (T(1) / distance)) : Vector3<T>(Vector3<T>::UnitX());
-                const T overlap = r[i] + r[j] - distance;
-                ContactKinematics<T> k{overlap, normal, Vector3<T>::Zero()};
+                bx[k] = branch[0];
+                by[k] = branch[1];
+                bz[k] = branch[2];
+                radius_sum[k] = r[i] + r[j];
+                radius_min[k] = std::min(r[i], r[j]);
                 if constexpr (Model::has_tangential) {
-                    // Relative velocity of the first particle's contact point: fluctuations plus the
-                    // affine field across the branch (the image of j moves with L (x_i + branch)).
-                    Vector3<T> relative = v[i] - v[j] - l * branch;
-                    if constexpr (Rotations) {
-                        // Contact point at the middle of the overlap: lever arms r - h/2 from each centre.
-                        const T arm_i = r[i] - overlap / T(2);
-                        const T arm_j = r[j] - overlap / T(2);
-                        relative += (arm_i * particles_.angular_velocity[i] + arm_j * particles_.angular_velocity[j]).cross(normal);
-                    }
-                    k.tangential_increment = relative * dt;
+                    const Vector3<T> relative = v[i] - v[j] - l * branch;
+                    relative_x[k] = relative[0];
+                    relative_y[k] = relative[1];
+                    relative_z[k] = relative[2];
                 }
-                const ContactForce<T> f = model_.evaluate(k, uniform_pairs_ ? uniform_pair_ : pair_of(i, j), history);
-                if (!in_contact(f.normal.state)) {
-                    out[p].setZero();
-                    if constexpr (Rotations) {
-                        pair_torque_first_[p].setZero();
-                        pair_torque_second_[p].setZero();
-                    }
-                    continue;
+                if (!uniform_pairs_) {
+                    const PairProperties<T> pair = pair_of(i, j);
+                    c.effective_radius[k] = pair.effective_radius;
+                    c.effective_modulus[k] = pair.effective_modulus;
                 }
-                ++block.touching;
-                const Vector3<T> on_first = f.on_first(normal);
-                out[p] = on_first;
-                if constexpr (Rotations) {
+            }
+            for (int k = n; k < lane_width; ++k) {  // unused lanes: a pair far apart, at rest
+                bx[k] = by[k] = bz[k] = T(0);
+                radius_sum[k] = T(-1);
+                radius_min[k] = T(1);
+                relative_x[k] = relative_y[k] = relative_z[k] = T(0);
+                if (!uniform_pairs_) c.effective_radius[k] = c.effective_modulus[k] = T(1);
+            }
+            // Stage 2, all lanes: unit normal and overlap.
+            Column distance2;
+            lane_normals(bx, by, bz, radius_sum, c, distance2);
+            if constexpr (Rotations && Model::has_tangential) {
+                // Contact point at the middle of the overlap: lever arms r - h/2 from each centre.
+                for (int k = 0; k < n; ++k) {
+                    const std::size_t p = start + static_cast<std::size_t>(k);
+                    const std::size_t i = first[p], j = second[p];
+                    const Vector3<T> normal(c.normal_x[k], c.normal_y[k], c.normal_z[k]);
+                    const T arm_i = r[i] - c.overlap[k] / T(2);
+                    const T arm_j = r[j] - c.overlap[k] / T(2);
+                    const Vector3<T> spin = (arm_i * particles_.angular_velocity[i] + arm_j * particles_.angular_velocity[j]).cross(normal);
+                    relative_x[k] += spin[0];
+                    relative_y[k] += spin[1];
+                    relative_z[k] += spin[2];
+                }
+            }
+            if constexpr (Model::has_tangential) {
+                for (int k = 0; k < lane_width; ++k) {
+                    c.increment_x[k] = relative_x[k] * dt;
+                    c.increment_y[k] = relative_y[k] * dt;
+                    c.increment_z[k] = relative_z[k] * dt;
+                }
+            }
+            // Stage 3: the law.
+            if constexpr (detail::has_lane_kernel<Model>) {
+                model_.evaluate_lanes(
+                    c, [&](int k) -> history_type& { return store_[start + static_cast<std::size_t>(k)]; },
+                    [&](int k) {
+                        const std::size_t p = start + static_cast<std::size_t>(k);
+                        return uniform_pairs_ ? uniform_pair_ : pair_of(first[p], second[p]);
+                    });
+            } else {
+                c.touching.fill(T(0));
+                c.normal_force.fill(T(0));
+                c.tangential_x.fill(T(0));
+                c.tangential_y.fill(T(0));
+                c.tangential_z.fill(T(0));
+                for (int k = 0; k < n; ++k) {
+                    const std::size_t p = start + static_cast<std::size_t>(k);
+                    history_type& history = store_[p];
+                    const T reach = radius_sum[k] + range;
+                    if (distance2[k] > reach * reach && !history_is_active(history)) continue;  // out of range: no law call
+                    ContactKinematics<T> kin{c.overlap[k], Vector3<T>(c.normal_x[k], c.normal_y[k], c.normal_z[k]),
+                                             Vector3<T>::Zero()};
+                    if constexpr (Model::has_tangential) {
+                        kin.tangential_increment = Vector3<T>(c.increment_x[k], c.increment_y[k], c.increment_z[k]);
+                    }
+                    const ContactForce<T> f =
+                        model_.evaluate(kin, uniform_pairs_ ? uniform_pair_ : pair_of(first[p], second[p]), history);
+                    if (!in_contact(f.normal.state)) continue;
+                    c.touching[k] = T(1);
+                    c.normal_force[k] = f.normal.force;
+                    c.tangential_x[k] = f.tangential[0];
+                    c.tangential_y[k] = f.tangential[1];
+                    c.tangential_z[k] = f.tangential[2];
+                }
+            }
+            // Stage 4, all lanes: force on the first particle, its stress sum, the checks.
+            Column fx, fy, fz, ratio;
+            lane_forces(c, radius_min, fx, fy, fz, ratio);
+            for (int k = 0; k < n; ++k) out[start + static_cast<std::size_t>(k)] = Vector3<T>(fx[k], fy[k], fz[k]);
+            if constexpr (Rotations) {
+                for (int k = 0; k < n; ++k) {
+                    const std::size_t p = start + static_cast<std::size_t>(k);
                     if constexpr (Model::has_tangential) {
                         // Torques of the tangential force about each centre (the normal force passes through it).
-                        const Vector3<T> moment = normal.cross(f.tangential);
-                        pair_torque_first_[p] = (r[i] - overlap / T(2)) * moment;
-                        pair_torque_second_[p] = (r[j] - overlap / T(2)) * moment;
+                        const Vector3<T> normal(c.normal_x[k], c.normal_y[k], c.normal_z[k]);
+                        const Vector3<T> moment =
+                            normal.cross(Vector3<T>(c.tangential_x[k], c.tangential_y[k], c.tangential_z[k]));
+                        const T keep = c.touching[k] > T(0) ? T(1) : T(0);
+                        pair_torque_first_[p] = keep * (r[first[p]] - c.overlap[k] / T(2)) * moment;
+                        pair_torque_second_[p] = keep * (r[second[p]] - c.overlap[k] / T(2)) * moment;
                     } else {
                         pair_torque_first_[p].setZero();
                         pair_torque_second_[p].setZero();
                     }
                 }
-                block.stress.add(branch, -on_first);
-                const T r_min = std::min(r[i], r[j]);
-                if (overlap > max_ratio * r_min && overlap / r_min > block.worst_ratio) {
-                    block.worst_ratio = overlap / r_min;
-                    block.bad_i = i;
-                    block.bad_j = j;
-                }
             }
-            pair_blocks_[b] = block;
+            // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
+            block.stress.add_sum(lane_virial(bx, by, bz, fx, fy, fz));
+            block.touching += lane_count(c.touching);
+            const T largest = lane_max<T>(ratio);
+            if (largest > settings_.max_overlap_ratio && largest > block.worst_ratio) {
+                const int worst = static_cast<int>(std::find(ratio.begin(), ratio.end(), largest) - ratio.begin());
+                const std::size_t p = start + static_cast<std::size_t>(worst);
+                block.worst_ratio = largest;
+                block.bad_i = first[p];
+                block.bad_j = second[p];
+            }
+        }
+        return block;
+    }
+
+    // Forces of every listed pair into pair_force_ (on the first particle), the Love-Weber sum and
+    // the contact count; then every particle's force, gathered. With dt > 0 the gather also does
+    // the second half kick and returns the kinetic energy (dt = 0: no kick, returns 0).
+    //
+    // Pairs go through in lanes of ContactLanes::width entries, in stages: branch vectors and
+    // relative velocities (gathered per entry), the normal and overlap of all lanes at once, the
+    // law (all lanes at once where the model has a lane kernel, else entry by entry, skipping
+    // pairs out of range), and the forces, stress sums and checks of all lanes at once. Apart
+    // from the gathers nothing branches per contact, so successive contacts overlap in the core
+    // instead of queueing behind one another's square roots.
+    T compute_forces(T kick_dt = T(0)) {
+        const std::size_t pairs = list_.num_pairs();
+        parallel_blocks(pairs, pair_block, threads_, [&](std::size_t b, std::size_t begin, std::size_t end) {
+            pair_blocks_[b] = pair_forces_of_block(begin, end);
         });
 
         stress_.clear();

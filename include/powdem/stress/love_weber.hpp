@@ -20,6 +20,9 @@ public:
 
     void add(const LoveWeberStress& other) noexcept { sum_ += other.sum_; }
 
+    // A sum of branch x force_on_second outer products formed elsewhere (the engine's lanes).
+    void add_sum(const Matrix3<T>& outer_products) noexcept { sum_ += outer_products; }
+
     void clear() noexcept { sum_.setZero(); }
 
     // The stress tensor for the cell volume V (validated: a stress needs a volume).

@@ -1,0 +1,234 @@
+// The lane kernels (contact_lanes.hpp) against the laws they vectorise: Hertz::evaluate_lanes and
+// CoulombFriction::evaluate_lanes give, lane by lane, what evaluate() gives contact by contact,
+// over sequences of steps that visit every branch (apart, touching, sticking, sliding, tensile
+// load under both TensileSliding rules, a turning normal, a = 0, out of contact resets); and
+// ContactModel::evaluate_lanes with a normal law that has no lane kernel (the elastic-plastic
+// adhesive law) evaluates it lane by lane and matches the per-contact model through loading,
+// adhesive unloading and detachment. Lanes beyond `size` are neither read nor written.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "powdem/contact/contact_lanes.hpp"
+#include "powdem/contact/contact_model.hpp"
+#include "powdem/contact/coulomb_friction.hpp"
+#include "powdem/contact/elastic_plastic_adhesive.hpp"
+#include "powdem/contact/hertz.hpp"
+#include "powdem/contact/material.hpp"
+#include "powdem/contact/pair_properties.hpp"
+
+using namespace powdem;
+
+namespace {
+
+using Lanes = ContactLanes<double>;
+constexpr int width = Lanes::width;
+
+// The lane loops do the operations of evaluate() in the same order. Where the build contracts a
+// product and a sum into one fused multiply-add (-march with FMA), the two forms may round once
+// differently per operation (1.1e-16 relative); over the 40 steps below that stays under 1e-12 of
+// the force and spring scales. Without FMA contraction they are equal to the bit.
+constexpr double tolerance = 1e-12;
+
+PairProperties<double> pair_of(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> radius(0.5e-4, 2e-4);
+    return make_pair_properties(fig3_material<double>(), radius(rng), radius(rng));
+}
+
+Vector3<double> unit(std::mt19937_64& rng) {
+    std::normal_distribution<double> g;
+    Vector3<double> n(g(rng), g(rng), g(rng));
+    return n.normalized();
+}
+
+}  // namespace
+
+TEST_CASE("Hertz lanes give evaluate() of every lane to the bit", "[contact][lanes]") {
+    std::mt19937_64 rng(3);
+    Lanes c;
+    c.size = width;
+    std::vector<PairProperties<double>> pairs;
+    for (int k = 0; k < width; ++k) {
+        pairs.push_back(pair_of(rng));
+        c.effective_radius[k] = pairs[k].effective_radius;
+        c.effective_modulus[k] = pairs[k].effective_modulus;
+        // Separated, exactly touching, light and deep overlaps, and one NaN.
+        c.overlap[k] = k % 8 == 0 ? -1e-6 : k % 8 == 1 ? 0.0 : 1e-9 * std::pow(10.0, k % 5) * (1 + k % 3);
+    }
+    c.overlap[17] = std::numeric_limits<double>::quiet_NaN();
+    const Hertz<double> law;
+    law.evaluate_lanes(c);
+    for (int k = 0; k < width; ++k) {
+        NoHistory none;
+        const NormalResponse<double> r = law.evaluate(c.overlap[k], pairs[k], none);
+        INFO("lane " << k << ", h = " << c.overlap[k]);
+        if (std::isnan(r.force)) {
+            // A NaN overlap must give a NaN force, never a plausible 0 (hertz.hpp).
+            CHECK(std::isnan(c.normal_force[k]));
+            continue;
+        }
+        // Only products and a square root, the same in both: no contraction can differ.
+        CHECK(c.normal_force[k] == r.force);
+        CHECK(c.contact_radius[k] == r.contact_radius);
+        CHECK((c.touching[k] > 0) == in_contact(r.state));
+    }
+}
+
+TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension and resets", "[contact][lanes]") {
+    for (const TensileSliding rule : {TensileSliding::absolute_load, TensileSliding::free}) {
+        const CoulombFriction<double> law(0.3, 0.8, rule);
+        std::mt19937_64 rng(rule == TensileSliding::free ? 5 : 7);
+        std::uniform_real_distribution<double> uniform(0.0, 1.0);
+        const int size = width - 5;  // a part-filled set of lanes: the last five are not contacts
+        std::vector<TangentialSpring<double>> lane_springs(size), scalar_springs(size);
+        std::vector<Vector3<double>> normals(size);
+        for (int k = 0; k < size; ++k) normals[k] = unit(rng);
+        const PairProperties<double> pair = pair_of(rng);
+        std::size_t sliding = 0, sticking = 0, resets = 0, tensile = 0;
+        double worst_force = 0.0, worst_spring = 0.0;
+        for (int step = 0; step < 40; ++step) {
+            Lanes c;
+            c.size = size;
+            c.effective_radius.fill(pair.effective_radius);
+            c.effective_modulus.fill(pair.effective_modulus);
+            std::vector<NormalResponse<double>> normal(size);
+            std::vector<Vector3<double>> increment(size);
+            for (int k = 0; k < size; ++k) {
+                // The normal turns a little every step (the spring is rotated into the new plane).
+                normals[k] = (normals[k] + 0.05 * unit(rng)).normalized();
+                const double a = k % 11 == 3 ? 0.0 : 2e-6 * (0.5 + uniform(rng));  // a = 0: no resistance
+                const double n = (k % 4 == 0 ? -0.3 : 1.0) * 1e-2 * uniform(rng);  // some adhesive (tensile) loads
+                const bool touching = !(k % 13 == 5 && step % 7 == 6);              // occasional loss of contact
+                normal[k] = {n, a, touching ? NormalState::unloading : NormalState::detached};
+                // Increments from sticking (tiny) to sliding (large) scales.
+                increment[k] = (k % 3 == 0 ? 1e-7 : 1e-10) * unit(rng);
+                c.normal_x[k] = normals[k][0];
+                c.normal_y[k] = normals[k][1];
+                c.normal_z[k] = normals[k][2];
+                c.increment_x[k] = increment[k][0];
+                c.increment_y[k] = increment[k][1];
+                c.increment_z[k] = increment[k][2];
+                c.normal_force[k] = n;
+                c.contact_radius[k] = a;
+                c.touching[k] = touching ? 1.0 : 0.0;
+            }
+            bool out_of_range = false;
+            law.evaluate_lanes(c, [&](int k) -> TangentialSpring<double>& {
+                if (k >= size) out_of_range = true;
+                return lane_springs[static_cast<std::size_t>(k < size ? k : 0)];
+            });
+            REQUIRE_FALSE(out_of_range);
+            for (int k = 0; k < size; ++k) {
+                const Vector3<double> expected = law.evaluate(normals[k], increment[k], normal[k], pair, scalar_springs[k]);
+                const Vector3<double> got(c.tangential_x[k], c.tangential_y[k], c.tangential_z[k]);
+                const double limit = law.sliding_limit(normal[k].force);
+                const double scale = std::max(limit, 1e-12);
+                worst_force = std::max(worst_force, (got - expected).norm() / scale);
+                const double spring_scale = std::max(scalar_springs[k].vector().norm(), 1e-12);
+                worst_spring = std::max(worst_spring, (lane_springs[k].vector() - scalar_springs[k].vector()).norm() / spring_scale);
+                if (!in_contact(normal[k].state) || normal[k].contact_radius == 0.0) {
+                    ++resets;
+                    CHECK(got.isZero(0.0));
+                    CHECK_FALSE(lane_springs[k].active());
+                } else if (expected.norm() >= limit * (1 - 1e-12)) {
+                    ++sliding;
+                } else {
+                    ++sticking;
+                }
+                tensile += normal[k].force < 0;
+            }
+        }
+        INFO("rule " << (rule == TensileSliding::free ? "free" : "absolute_load") << ": sliding " << sliding << ", sticking "
+                     << sticking << ", resets " << resets << ", tensile " << tensile << "; worst force error "
+                     << worst_force << ", spring " << worst_spring);
+        // Every branch was visited many times, or the agreement would prove little.
+        REQUIRE(sliding > 100);
+        REQUIRE(sticking > 100);
+        REQUIRE(resets > 40);
+        REQUIRE(tensile > 100);
+        CHECK(worst_force < tolerance);
+        CHECK(worst_spring < tolerance);
+    }
+}
+
+TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as evaluate() does", "[contact][lanes]") {
+    using Model = ContactModel<ElasticPlasticAdhesive<double>, CoulombFriction<double>>;
+    STATIC_REQUIRE(Model::has_lane_kernel);
+    STATIC_REQUIRE_FALSE(LaneNormalLaw<ElasticPlasticAdhesive<double>>);
+    const Model model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3});
+    std::mt19937_64 rng(9);
+    const int size = width;
+    std::vector<PairProperties<double>> pairs;
+    std::vector<double> peak;  // each contact is loaded to its own peak overlap, then unloaded
+    for (int k = 0; k < size; ++k) {
+        pairs.push_back(pair_of(rng));
+        peak.push_back(pairs[k].effective_radius * (0.01 + 0.05 * k / size));
+    }
+    std::vector<Model::history_type> lane_histories(size), scalar_histories(size);
+    std::vector<Vector3<double>> normals(size);
+    for (int k = 0; k < size; ++k) normals[k] = unit(rng);
+    std::size_t plastic = 0, unloading = 0, detached = 0;
+    double worst = 0.0;
+    constexpr int steps = 60;
+    for (int step = 0; step < steps; ++step) {
+        Lanes c;
+        c.size = size;
+        std::vector<double> overlap(size);
+        std::vector<Vector3<double>> increment(size);
+        for (int k = 0; k < size; ++k) {
+            // Up to the peak in 20 steps, then down past zero (adhesive unloading, then the snap).
+            const double t = step < 20 ? step / 20.0 : 1.0 - 1.3 * (step - 20) / 40.0;
+            overlap[k] = peak[k] * t - (k % 9 == 0 ? 1e-6 : 0.0);  // some pairs never touch
+            increment[k] = 1e-9 * unit(rng);
+            c.overlap[k] = overlap[k];
+            c.normal_x[k] = normals[k][0];
+            c.normal_y[k] = normals[k][1];
+            c.normal_z[k] = normals[k][2];
+            c.increment_x[k] = increment[k][0];
+            c.increment_y[k] = increment[k][1];
+            c.increment_z[k] = increment[k][2];
+            c.effective_radius[k] = pairs[k].effective_radius;
+            c.effective_modulus[k] = pairs[k].effective_modulus;
+        }
+        model.evaluate_lanes(c, [&](int k) -> Model::history_type& { return lane_histories[k]; },
+                             [&](int k) { return pairs[k]; });
+        for (int k = 0; k < size; ++k) {
+            ContactKinematics<double> kin{overlap[k], normals[k], increment[k]};
+            const ContactForce<double> f = model.evaluate(kin, pairs[k], scalar_histories[k]);
+            INFO("step " << step << ", lane " << k << ", state " << to_string(f.normal.state));
+            // The normal law runs the same scalar code in both: equal to the bit.
+            if (in_contact(f.normal.state)) REQUIRE(c.normal_force[k] == f.normal.force);
+            REQUIRE((c.touching[k] > 0) == in_contact(f.normal.state));
+            REQUIRE(lane_histories[k].normal.state == scalar_histories[k].normal.state);
+            REQUIRE(lane_histories[k].normal.max_indentation == scalar_histories[k].normal.max_indentation);
+            const Vector3<double> got(c.tangential_x[k], c.tangential_y[k], c.tangential_z[k]);
+            worst = std::max(worst, (got - f.tangential).norm() / std::max(std::abs(f.normal.force), 1e-12));
+            plastic += f.normal.state == NormalState::plastic;
+            unloading += f.normal.state == NormalState::unloading;
+            detached += f.normal.state == NormalState::detached;
+        }
+    }
+    INFO("plastic " << plastic << ", unloading " << unloading << ", detached " << detached << ", worst tangential error "
+                    << worst);
+    REQUIRE(plastic > 400);
+    REQUIRE(unloading > 400);
+    REQUIRE(detached > 50);
+    CHECK(worst < tolerance);
+}
+
+TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", "[contact][lanes]") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    CHECK(lane_select(true, -0.0, 1.0) == 0.0);
+    CHECK(std::signbit(lane_select(true, -0.0, 1.0)));
+    CHECK(std::isnan(lane_select(false, 1.0, nan)));
+    CHECK(lane_select(false, nan, 2.5) == 2.5);
+    CHECK(lane_select(true, 1.5f, 3.0f) == 1.5f);
+    Lanes::Column roots;
+    for (int k = 0; k < width; ++k) roots[k] = k * 0.37;
+    sqrt_lanes<double>(roots);
+    for (int k = 0; k < width; ++k) CHECK(roots[k] == std::sqrt(k * 0.37));  // correctly rounded, as std::sqrt
+}
