@@ -25,6 +25,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "powdem/contact/contact_lanes.hpp"
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/coulomb_friction.hpp"
 #include "powdem/contact/elastic_plastic_adhesive.hpp"
@@ -375,5 +376,74 @@ BENCHMARK_CAPTURE(BM_ContactModel_friction, stick, T(1e-13),
                   "ContactModel<paper, CoulombFriction mu=0.1>, adhesive unloading, sticking spring");
 BENCHMARK_CAPTURE(BM_ContactModel_friction, slide, T(1e-4),
                   "ContactModel<paper, CoulombFriction mu=0.1>, adhesive unloading, gross sliding");
+
+
+// ---------------------------------------------------------------------------------------------
+// Hertz + Coulomb for 64 contacts: one evaluate() per contact against one evaluate_lanes() for
+// all (contact_lanes.hpp). Time per contact. The contacts are the Fig. 3 pair at overlaps
+// spread over 1e-4-1e-2 R, unit normals and increments scattered so that a quarter slide; each
+// iteration starts from the same 64 springs (copied, as the history bookkeeping above).
+struct LaneScene {
+    using Model = ContactModel<Hertz<T>, CoulombFriction<T>>;
+    Model model{Hertz<T>{}, CoulombFriction<T>(T(0.3))};
+    ContactLanes<T> lanes;
+    std::array<ContactKinematics<T>, n_samples> kinematics;
+    std::array<Model::history_type, n_samples> springs{};
+    LaneScene() {
+        const auto spread_h = spread(T(-4), T(-2));
+        const auto spread_s = spread(T(-1), T(1));
+        lanes.size = static_cast<int>(n_samples);
+        for (std::size_t i = 0; i < n_samples; ++i) {
+            const T s = spread_s[i];
+            ContactKinematics<T>& k = kinematics[i];
+            k.overlap = std::pow(T(10), spread_h[i]) * fig3_pair().effective_radius;
+            k.normal = Vector3<T>(T(1), T(0.3) * s, T(-0.2) * s * s).normalized();
+            k.tangential_increment = Vector3<T>(s, T(1) - s, T(0.5)) * (i % 4 == 0 ? T(1e-6) : T(1e-11));
+            springs[i].tangential.elongation = {T(1e-9) * s, T(0), T(2e-9)};
+            lanes.overlap[i] = k.overlap;
+            lanes.normal_x[i] = k.normal[0];
+            lanes.normal_y[i] = k.normal[1];
+            lanes.normal_z[i] = k.normal[2];
+            lanes.increment_x[i] = k.tangential_increment[0];
+            lanes.increment_y[i] = k.tangential_increment[1];
+            lanes.increment_z[i] = k.tangential_increment[2];
+            lanes.effective_radius[i] = fig3_pair().effective_radius;
+            lanes.effective_modulus[i] = fig3_pair().effective_modulus;
+        }
+    }
+};
+
+void BM_HertzCoulomb_per_contact(benchmark::State& state) {
+    LaneScene scene;
+    state.SetLabel("ContactModel<Hertz, CoulombFriction>::evaluate, one contact at a time");
+    for (auto _ : state) {
+        auto springs = scene.springs;
+        benchmark::DoNotOptimize(springs);
+        for (std::size_t i = 0; i < n_samples; ++i) {
+            auto force = scene.model.evaluate(scene.kinematics[i], fig3_pair(), springs[i]);
+            benchmark::DoNotOptimize(force);
+        }
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n_samples));
+}
+BENCHMARK(BM_HertzCoulomb_per_contact);
+
+void BM_HertzCoulomb_lanes(benchmark::State& state) {
+    LaneScene scene;
+    state.SetLabel(std::string("ContactModel<Hertz, CoulombFriction>::evaluate_lanes, 64 at a time") +
+                   (lanes_vectorise ? "" : " (this build has no SIMD selects: the engine would not use lanes)"));
+    for (auto _ : state) {
+        auto springs = scene.springs;
+        benchmark::DoNotOptimize(springs);
+        scene.model.evaluate_lanes(
+            scene.lanes, [&](int k) -> LaneScene::Model::history_type& { return springs[static_cast<std::size_t>(k)]; },
+            [&](int) { return fig3_pair(); });
+        benchmark::DoNotOptimize(scene.lanes.tangential_x.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n_samples));
+}
+BENCHMARK(BM_HertzCoulomb_lanes);
 
 }  // namespace
