@@ -548,8 +548,8 @@ private:
     static constexpr int lane_width = Lanes::width;
 
     // Stage 2 of pair_forces_of_block: |branch|^2, the unit normal and the overlap of every lane.
-    static void lane_normals(const Column& bx, const Column& by, const Column& bz, const Column& radius_sum,
-                                                Lanes& c, Column& distance2) noexcept {
+    static void lane_normals(const Column& bx, const Column& by, const Column& bz, const Column& radius_sum, Lanes& c,
+                             Column& distance2) noexcept {
         for (int k = 0; k < lane_width; ++k) distance2[k] = bx[k] * bx[k] + by[k] * by[k] + bz[k] * bz[k];
         Column distance = distance2;
         sqrt_lanes<T>(distance);
@@ -566,7 +566,7 @@ private:
 
     // Stage 4: the force on the first particle of every lane (0 out of touch) and h / min(r).
     static void lane_forces(const Lanes& c, const Column& radius_min, Column& fx, Column& fy, Column& fz,
-                                               Column& ratio) noexcept {
+                            Column& ratio) noexcept {
         for (int k = 0; k < lane_width; ++k) {
             const bool touching = c.touching[k] > T(0);
             const T gx = -c.normal_force[k] * c.normal_x[k] + c.tangential_x[k];
@@ -761,9 +761,9 @@ private:
         return block;
     }
 
-    // Forces of every listed pair into pair_force_ (on the first particle), the Love-Weber sum and
-    // the contact count; then every particle's force, gathered. With dt > 0 the gather also does
-    // the second half kick and returns the kinetic energy (dt = 0: no kick, returns 0).
+    // Forces of every listed pair onto the particles (directly on one thread, through pair_force_
+    // and a gather on several), the Love-Weber sum and the contact count. With dt > 0 the particle
+    // pass also does the second half kick and returns the kinetic energy (dt = 0: no kick, 0).
     //
     // Pairs go through in lanes of ContactLanes::width entries, in stages: branch vectors and
     // relative velocities (gathered per entry), the normal and overlap of all lanes at once, the
