@@ -37,16 +37,17 @@ class PairLayout {
 public:
     static constexpr std::size_t no_entry = static_cast<std::size_t>(-1);
 
-    // Returns no_entry, or the first entry whose image is not one of the 27 nearest.
+    // Returns no_entry, or the first entry whose image is not one of the 27 nearest. Without
+    // with_incidence the incidence lists are left empty (a loop that never gathers).
     template <CsrHalfList List>
     std::size_t build(const List& list, const PeriodicCell<T>& cell,
-                      std::type_identity_t<std::span<const Vector3<T>>> positions) {
+                      std::type_identity_t<std::span<const Vector3<T>>> positions, bool with_incidence = true) {
         const std::span<const std::size_t> offsets = list.offsets();
         const std::span<const std::uint32_t> second = list.neighbours();
         const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
         first_.resize(second.size());
         image_.resize(second.size());
-        incidence_offsets_.assign(n + 1, 0);
+        incidence_offsets_.assign(with_incidence ? n + 1 : 0, 0);
         std::size_t bad = no_entry;
         for (std::size_t i = 0; i < n; ++i) {
             for (std::size_t p = offsets[i]; p < offsets[i + 1]; ++p) {
@@ -59,8 +60,12 @@ public:
                     code = 3 * code + (shift[k] < T(0) ? 0 : (shift[k] > T(0) ? 2 : 1));
                 }
                 image_[p] = static_cast<std::uint8_t>(code);
-                ++incidence_offsets_[j + 1];
+                if (with_incidence) ++incidence_offsets_[j + 1];
             }
+        }
+        if (!with_incidence) {
+            incidence_.clear();
+            return bad;
         }
         for (std::size_t j = 0; j < n; ++j) incidence_offsets_[j + 1] += incidence_offsets_[j];
         incidence_.resize(second.size());

@@ -520,10 +520,17 @@ private:
         }
     }
 
+    // One thread adds each pair force straight to its particles; several write per-entry forces
+    // and gather them (gather_forces). Both add in the same order: the same bits for any count.
+    // The serial form saves the buffer's write and scattered read (1.2-1.6x at N = 32000), and
+    // needs neither the buffer nor the layout's incidence lists.
+    [[nodiscard]] bool direct_scatter() const noexcept { return threads_ == 1 && !Rotations; }
+
     void rebuild_layout() {
-        const std::size_t bad = layout_.build(list_, cell_, particles_.position);
+        const bool gathered = !direct_scatter();
+        const std::size_t bad = layout_.build(list_, cell_, particles_.position, gathered);
         const std::size_t pairs = list_.num_pairs();
-        pair_force_.resize(pairs);
+        if (gathered) pair_force_.resize(pairs);
         if constexpr (Rotations) {
             pair_torque_first_.resize(pairs);
             pair_torque_second_.resize(pairs);
@@ -773,10 +780,7 @@ private:
     // instead of queueing behind one another's square roots.
     T compute_forces(T kick_dt = T(0)) {
         const std::size_t pairs = list_.num_pairs();
-        // One thread adds each pair force straight to its particles; several write per-entry forces
-        // and gather them (gather_forces). Both add in the same order: the same bits for any count.
-        // The serial form saves the buffer's write and scattered read (1.2-1.6x at N = 32000).
-        const bool direct = threads_ == 1 && !Rotations;
+        const bool direct = direct_scatter();
         if (direct) std::fill(particles_.force.begin(), particles_.force.end(), Vector3<T>::Zero());
         parallel_blocks(pairs, pair_block, direct ? 1 : threads_, [&](std::size_t b, std::size_t begin, std::size_t end) {
             pair_blocks_[b] = pair_forces_of_block(begin, end, direct);
