@@ -39,6 +39,16 @@ PairProperties<double> pair_of(std::mt19937_64& rng) {
     return make_pair_properties(fig3_material<double>(), radius(rng), radius(rng));
 }
 
+// Lane k's unit normal and tangential increment.
+void set_kinematics(Lanes& c, int k, const Vector3<double>& normal, const Vector3<double>& increment) {
+    c.normal_x[k] = normal[0];
+    c.normal_y[k] = normal[1];
+    c.normal_z[k] = normal[2];
+    c.increment_x[k] = increment[0];
+    c.increment_y[k] = increment[1];
+    c.increment_z[k] = increment[2];
+}
+
 Vector3<double> unit(std::mt19937_64& rng) {
     std::normal_distribution<double> g;
     Vector3<double> n(g(rng), g(rng), g(rng));
@@ -106,12 +116,7 @@ TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension an
                 normal[k] = {n, a, touching ? NormalState::unloading : NormalState::detached};
                 // Increments from sticking (tiny) to sliding (large) scales.
                 increment[k] = (k % 3 == 0 ? 1e-7 : 1e-10) * unit(rng);
-                c.normal_x[k] = normals[k][0];
-                c.normal_y[k] = normals[k][1];
-                c.normal_z[k] = normals[k][2];
-                c.increment_x[k] = increment[k][0];
-                c.increment_y[k] = increment[k][1];
-                c.increment_z[k] = increment[k][2];
+                set_kinematics(c, k, normals[k], increment[k]);
                 c.normal_force[k] = n;
                 c.contact_radius[k] = a;
                 c.touching[k] = touching ? 1.0 : 0.0;
@@ -185,12 +190,7 @@ TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as e
             overlap[k] = peak[k] * t - (k % 9 == 0 ? 1e-6 : 0.0);  // some pairs never touch
             increment[k] = 1e-9 * unit(rng);
             c.overlap[k] = overlap[k];
-            c.normal_x[k] = normals[k][0];
-            c.normal_y[k] = normals[k][1];
-            c.normal_z[k] = normals[k][2];
-            c.increment_x[k] = increment[k][0];
-            c.increment_y[k] = increment[k][1];
-            c.increment_z[k] = increment[k][2];
+            set_kinematics(c, k, normals[k], increment[k]);
             c.effective_radius[k] = pairs[k].effective_radius;
             c.effective_modulus[k] = pairs[k].effective_modulus;
         }

@@ -58,20 +58,26 @@ Simulation<Model, Damping> make_simulation(const Model& model, const Material<do
                                       damping, settings);
 }
 
-template <class Model, class Damping>
-Simulation<Model, Damping> make_simulation(const Model& model, const Material<double>& material, const Packing<double>& p,
-                                           const Damping& damping, const SimulationSettings<double>& settings = {}) {
-    return Simulation<Model, Damping>(model, SpeciesTable<double>({material}), p.cell, p.positions, p.radii, p.species,
-                                      damping, settings);
+template <bool Rotations = false, class Model, class Damping>
+Simulation<Model, Damping, Rotations> make_simulation(const Model& model, const Material<double>& material,
+                                                      const Packing<double>& p, const Damping& damping,
+                                                      const SimulationSettings<double>& settings = {}) {
+    return Simulation<Model, Damping, Rotations>(model, SpeciesTable<double>({material}), p.cell, p.positions, p.radii,
+                                                 p.species, damping, settings);
 }
 
-inline Packing<double> monosize_packing(std::size_t n, double density, double radius, std::uint64_t seed) {
+// A random loose packing of n spheres, one species, radii uniform in the distribution's range.
+inline Packing<double> loose_packing(std::size_t n, double density, RadiusDistribution<double> radii, std::uint64_t seed) {
     PackingRequest<double> request;
     request.particles = n;
     request.relative_density = density;
-    request.radii = RadiusDistribution<double>::monosize(radius);
+    request.radii = radii;
     request.seed = seed;
     return random_loose_packing(request);
+}
+
+inline Packing<double> monosize_packing(std::size_t n, double density, double radius, std::uint64_t seed) {
+    return loose_packing(n, density, RadiusDistribution<double>::monosize(radius), seed);
 }
 
 // Gaussian velocity components of standard deviation s, with the mean removed (no drift of the

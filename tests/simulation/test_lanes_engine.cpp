@@ -17,6 +17,7 @@
 #include "powdem/contact/material.hpp"
 #include "powdem/packing/random_packing.hpp"
 #include "powdem/simulation/simulation.hpp"
+#include "simulation_scenes.hpp"
 
 using namespace powdem;
 
@@ -47,25 +48,16 @@ using AdhesiveModel = ContactModel<ElasticPlasticAdhesive<double>, CoulombFricti
 // 600 polydisperse Fig. 3 spheres (pair properties differ from pair to pair: the lanes carry them
 // per contact), compacted fast with mass scaling.
 const Packing<double>& packing() {
-    static const Packing<double> p = [] {
-        PackingRequest<double> request;
-        request.particles = 600;
-        request.relative_density = 0.35;
-        request.radii = {0.8e-4, 1.2e-4};
-        request.seed = 5;
-        return random_loose_packing(request);
-    }();
+    static const Packing<double> p = powdem_sim_test::loose_packing(600, 0.35, {0.8e-4, 1.2e-4}, 5);
     return p;
 }
 
 template <class Model>
-Simulation<Model, LocalDamping<double>> make(Model model) {
+Simulation<Model, LocalDamping<double>> make(const Model& model) {
     SimulationSettings<double> settings;
     settings.mass_scaling = 100.0;
     settings.reorder_particles = true;
-    const Packing<double>& p = packing();
-    return Simulation<Model, LocalDamping<double>>(std::move(model), SpeciesTable<double>({fig3_material<double>()}), p.cell,
-                                                   p.positions, p.radii, p.species, LocalDamping<double>(0.7), settings);
+    return powdem_sim_test::make_simulation(model, fig3_material<double>(), packing(), LocalDamping<double>(0.7), settings);
 }
 
 template <class S>

@@ -18,6 +18,7 @@
 #include "powdem/core/parallel.hpp"
 #include "powdem/packing/random_packing.hpp"
 #include "powdem/simulation/simulation.hpp"
+#include "simulation_scenes.hpp"
 
 using namespace powdem;
 
@@ -30,14 +31,7 @@ using RotatingSim = Simulation<Model, LocalDamping<double>, true>;
 // 800 polydisperse Fig. 3 spheres: about 3500 listed pairs, so the pair loop has two blocks of
 // 2048 entries and the particle loops two blocks of 512, and two threads really share the work.
 const Packing<double>& packing() {
-    static const Packing<double> p = [] {
-        PackingRequest<double> request;
-        request.particles = 800;
-        request.relative_density = 0.35;
-        request.radii = {0.8e-4, 1.2e-4};
-        request.seed = 11;
-        return random_loose_packing(request);
-    }();
+    static const Packing<double> p = powdem_sim_test::loose_packing(800, 0.35, {0.8e-4, 1.2e-4}, 11);
     return p;
 }
 
@@ -47,10 +41,9 @@ S make(int threads, bool reorder) {
     settings.mass_scaling = 100.0;  // a ten times longer step: compaction in a few hundred steps
     settings.threads = threads;
     settings.reorder_particles = reorder;
-    const Packing<double>& p = packing();
-    return S(Model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3}),
-             SpeciesTable<double>({fig3_material<double>()}), p.cell, p.positions, p.radii, p.species,
-             LocalDamping<double>(0.7), settings);
+    return powdem_sim_test::make_simulation<S::rotations>(Model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3}),
+                                                          fig3_material<double>(), packing(), LocalDamping<double>(0.7),
+                                                          settings);
 }
 
 // Fast compaction to D = 0.60 (plastic contacts, sliding, rebuilds), then 150 steps of unloading
