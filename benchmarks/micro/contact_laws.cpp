@@ -25,7 +25,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "powdem/contact/contact_lanes.hpp"
+#include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/coulomb_friction.hpp"
 #include "powdem/contact/elastic_plastic_adhesive.hpp"

@@ -6,7 +6,8 @@
 #include <type_traits>
 
 #include "powdem/contact/concepts.hpp"
-#include "powdem/contact/contact_lanes.hpp"
+#include "powdem/contact/contact_history.hpp"
+#include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/no_law.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
@@ -35,25 +36,6 @@ namespace detail {
 // Both histories side by side; an empty one takes no room. When both are empty the whole history
 // is empty too (two members of the same empty type could not share an address, so that case holds
 // its empty members as statics).
-template <class H>
-bool part_active(const H& h) noexcept {
-    if constexpr (std::is_empty_v<H>) {
-        return false;
-    } else if constexpr (requires { h.active(); }) {
-        return h.active();
-    } else {
-        return !(h == H{});
-    }
-}
-
-template <class H>
-void part_swap_roles(H& h) noexcept {
-    if constexpr (requires { h.swap_roles(); }) h.swap_roles();
-}
-
-template <class H>
-inline constexpr bool part_swap_symmetric = std::is_empty_v<H> || requires { requires H::swap_symmetric; };
-
 template <class NormalHistory, class TangentialHistory,
           bool both_empty = std::is_empty_v<NormalHistory> && std::is_empty_v<TangentialHistory>>
 struct CombinedHistory {
@@ -61,15 +43,15 @@ struct CombinedHistory {
     [[no_unique_address]] TangentialHistory tangential{};
 
     // Active (must not be dropped by a contact store) when either part is.
-    [[nodiscard]] bool active() const noexcept { return part_active(normal) || part_active(tangential); }
+    [[nodiscard]] bool active() const noexcept { return history_is_active(normal) || history_is_active(tangential); }
     // Exchanging which particle is first: each part that stores oriented data reverses it.
     void swap_roles() noexcept {
-        static_assert(part_swap_symmetric<NormalHistory> || requires(NormalHistory& h) { h.swap_roles(); },
-                      "a normal history with oriented data needs swap_roles()");
-        static_assert(part_swap_symmetric<TangentialHistory> || requires(TangentialHistory& h) { h.swap_roles(); },
-                      "a tangential history with oriented data needs swap_roles()");
-        part_swap_roles(normal);
-        part_swap_roles(tangential);
+        static_assert(history_is_reorderable<NormalHistory>,
+                      "a normal history with oriented data needs swap_roles() (or swap_symmetric = true)");
+        static_assert(history_is_reorderable<TangentialHistory>,
+                      "a tangential history with oriented data needs swap_roles() (or swap_symmetric = true)");
+        swap_history_roles(normal);
+        swap_history_roles(tangential);
     }
 };
 
@@ -78,15 +60,6 @@ struct CombinedHistory<NormalHistory, TangentialHistory, true> {
     static inline NormalHistory normal{};
     static inline TangentialHistory tangential{};
 };
-
-template <class H>
-bool whole_history_active(const H& h) noexcept {
-    if constexpr (requires { h.active(); }) {
-        return h.active();
-    } else {
-        return false;  // both parts empty
-    }
-}
 
 }  // namespace detail
 
@@ -138,7 +111,7 @@ public:
                 history_type& h = history(k);
                 const PairProperties<scalar_type> p = pair(k);
                 // As the engine's scalar loop: a pair out of range with nothing recorded is not evaluated.
-                if (c.overlap[k] < -normal_.interaction_range(p) && !detail::whole_history_active(h)) continue;
+                if (!pair_needs_evaluation(c.overlap[k], normal_.interaction_range(p), h)) continue;
                 const NormalResponse<scalar_type> r = normal_.evaluate(c.overlap[k], p, h.normal);
                 c.normal_force[k] = r.force;
                 c.contact_radius[k] = r.contact_radius;
@@ -151,6 +124,17 @@ public:
             c.tangential_x.fill(scalar_type(0));
             c.tangential_y.fill(scalar_type(0));
             c.tangential_z.fill(scalar_type(0));
+        }
+    }
+
+    /// Tells each law that pair's properties have changed (Simulation::replace_species), through
+    /// its optional hook `pair_properties_changed(pair, history)`; a law without one keeps its history.
+    void pair_properties_changed(const PairProperties<scalar_type>& pair, history_type& history) const noexcept {
+        if constexpr (requires { normal_.pair_properties_changed(pair, history.normal); }) {
+            normal_.pair_properties_changed(pair, history.normal);
+        }
+        if constexpr (requires { tangential_.pair_properties_changed(pair, history.tangential); }) {
+            tangential_.pair_properties_changed(pair, history.tangential);
         }
     }
 

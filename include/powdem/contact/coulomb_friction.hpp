@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "powdem/contact/contact_lanes.hpp"
+#include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/core/error.hpp"

@@ -125,6 +125,13 @@ public:
         begin_unloading(unloading_of(pair, history, adhesive), history);
     }
 
+    /// The law's hook for a change of the pair's properties mid-run (Simulation::replace_species):
+    /// an unloading branch is restarted with the new properties (restart_unloading_branch); every
+    /// other state reads the pair at its next call anyway.
+    void pair_properties_changed(const PairProperties<T>& pair, history_type& history) const noexcept {
+        restart_unloading_branch(pair, history);
+    }
+
     // The regime of the current unloading branch's c, for reporting contacts outside the model.
     [[nodiscard]] static AdhesionRegime adhesion_regime(const history_type& history) noexcept {
         return classify_adhesion(history.adhesion_parameter);

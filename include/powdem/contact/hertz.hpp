@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "powdem/contact/contact_lanes.hpp"
+#include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/core/types.hpp"

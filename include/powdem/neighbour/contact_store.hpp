@@ -43,6 +43,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "powdem/contact/contact_history.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/neighbour/for_each_pair.hpp"
 
@@ -55,41 +56,6 @@ concept RebuildingHalfList = CsrHalfList<List> && requires(const List& list) {
     { list.previous_neighbours() } -> std::convertible_to<std::span<const std::uint32_t>>;
     { list.build_count() } -> std::convertible_to<std::uint64_t>;
 };
-
-namespace detail {
-template <class H>
-concept history_with_active = requires(const H& h) {
-    { h.active() } -> std::convertible_to<bool>;
-};
-template <class H>
-concept history_with_swap_roles = requires(H& h) {
-    h.swap_roles();
-};
-template <class H>
-concept history_swap_symmetric = requires {
-    requires H::swap_symmetric;
-};
-template <class>
-inline constexpr bool always_false = false;
-}  // namespace detail
-
-// A history is active when it differs from the default state: the law has recorded something a
-// silent reset would lose. History may define `bool active() const`; otherwise it is compared with
-// History{} through operator==. An empty history is never active.
-template <class History>
-constexpr bool history_is_active(const History& history) {
-    if constexpr (std::is_empty_v<History>) {
-        return false;
-    } else if constexpr (detail::history_with_active<History>) {
-        return history.active();
-    } else if constexpr (std::equality_comparable<History>) {
-        return !(history == History{});
-    } else {
-        static_assert(detail::always_false<History>,
-                      "history_is_active: give History `bool active() const` or operator==");
-        return true;
-    }
-}
 
 enum class ContactSyncStatus {
     ok,
@@ -176,7 +142,7 @@ public:
             report.status = ContactSyncStatus::invalid_map;
         }
         if constexpr (stores_histories) {
-            static_assert(detail::history_with_swap_roles<History> || detail::history_swap_symmetric<History>,
+            static_assert(history_is_reorderable<History>,
                           "ContactStore::sync with a particle map: History must define swap_roles() "
                           "or `static constexpr bool swap_symmetric = true`");
             if (report.status != ContactSyncStatus::ok) {
@@ -353,7 +319,7 @@ private:
                 if (it != row_end && it->second == j) {
                     History carried = histories_[it->source];
                     if (it->swapped) {
-                        if constexpr (detail::history_with_swap_roles<History>) carried.swap_roles();
+                        swap_history_roles(carried);
                     }
                     scratch_[q] = carried;
                     ++report.carried;

@@ -21,7 +21,7 @@
 
 #include "powdem/cell/affine_deformation.hpp"
 #include "powdem/cell/periodic_cell.hpp"
-#include "powdem/contact/contact_lanes.hpp"
+#include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/species_table.hpp"
@@ -119,7 +119,7 @@ public:
                SimulationSettings<T> settings = {})
         : model_(std::move(model)), species_(std::move(species)), cell_(std::move(cell)),
           damping_(std::move(damping)), settings_(validated(settings)),
-          list_(settings_.skin_ratio * mean_of(radii), max_interaction_range()) {
+          list_(settings_.skin_ratio * mean_of(radii), max_interaction_range(species_)) {
         if (positions.size() != radii.size() || positions.size() != species_of.size()) {
             throw invalid_parameter("powdem: positions, radii and species must have the same size (got " +
                                     std::to_string(positions.size()) + ", " + std::to_string(radii.size()) + ", " +
@@ -137,7 +137,7 @@ public:
             particles_.add(cell_.wrap(positions[i]), r, m * settings_.mass_scaling, species_of[i]);
         }
         if constexpr (Rotations) particles_.enable_rotations();
-        cell_.require_cutoff(T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() + max_interaction_range(),
+        cell_.require_cutoff(T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() + max_interaction_range(species_),
                              "largest interaction distance");
         if (settings_.reorder_particles && !reorderable) {
             throw invalid_parameter("powdem: reorder_particles = true needs a contact history with swap_roles() or "
@@ -261,6 +261,41 @@ public:
         if (step_ % settings_.time_step_update_every == 0) update_time_step();
     }
 
+    /// Replaces the species table mid-run: e.g. the work of adhesion switched on at D0 without
+    /// rebuilding the simulation. The neighbour list is rebuilt first (as capture_state does, so a
+    /// checkpoint taken here and this run continue alike), masses follow the new densities, and
+    /// the model's hook `pair_properties_changed(pair, history)` adapts each listed history (the
+    /// adhesive law restarts its unloading branches with the new w). The forces of the last step
+    /// are kept: evaluating the laws again would advance every history a second time, so the new
+    /// properties act from the next step. The new table must cover every particle's species and
+    /// need no longer interaction range than the list was built for.
+    void replace_species(SpeciesTable<T> species) {
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            if (particles_.species[i] >= species.size()) {
+                throw invalid_parameter("powdem: replace_species: particle " + std::to_string(i) + " has species " +
+                                        std::to_string(particles_.species[i]) + ", outside the new table's [0, " +
+                                        std::to_string(species.size() - 1) + "]");
+            }
+        }
+        const T range = max_interaction_range(species);
+        if (range > list_.interaction_range()) {
+            throw invalid_parameter("powdem: replace_species: the new species need an interaction range of " +
+                                    detail::format_value(range) + " m, above the " +
+                                    detail::format_value(list_.interaction_range()) + " m the neighbour list was built for");
+        }
+        update_neighbours(true);
+        species_ = std::move(species);
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            const T r = particles_.radius[i];
+            const T m = species_.material(particles_.species[i]).mass_density * T(4) / T(3) * std::numbers::pi_v<T> * r * r * r;
+            particles_.mass[i] = m * settings_.mass_scaling;
+        }
+        detect_uniform_pairs();
+        for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
+            model_.pair_properties_changed(pair_of(i, j), store_[p]);
+        });
+    }
+
     // Rebuilds the neighbour list now (re-numbering the particles if settings().reorder_particles),
     // e.g. after restoring a state written in another order. Rebuilds keep every contact history.
     void rebuild_neighbours() { update_neighbours(true); }
@@ -381,11 +416,11 @@ private:
         return s / T(v.size());
     }
 
-    T max_interaction_range() const {
+    T max_interaction_range(const SpeciesTable<T>& species) const {
         T range = T(0);
-        for (std::size_t p = 0; p < species_.size(); ++p)
-            for (std::size_t q = 0; q < species_.size(); ++q)
-                range = std::max(range, model_.interaction_range(species_.pair(p, q, T(1), T(1))));
+        for (std::size_t p = 0; p < species.size(); ++p)
+            for (std::size_t q = 0; q < species.size(); ++q)
+                range = std::max(range, model_.interaction_range(species.pair(p, q, T(1), T(1))));
         return range;
     }
 
@@ -404,9 +439,7 @@ private:
         return g;
     }
 
-    static constexpr bool reorderable =
-        std::is_empty_v<history_type> || detail::history_with_swap_roles<history_type> ||
-        detail::history_swap_symmetric<history_type>;
+    static constexpr bool reorderable = history_is_reorderable<history_type>;
     // Entries per block of the pair loop and particles per block of the particle loops: large
     // enough that a block amortises its partial sums, small enough to share 32000 particles well.
     static constexpr std::size_t pair_block = 2048;
@@ -702,8 +735,7 @@ private:
                 for (int k = 0; k < n; ++k) {
                     const std::size_t p = start + static_cast<std::size_t>(k);
                     history_type& history = store_[p];
-                    const T reach = radius_sum[k] + range;
-                    if (distance2[k] > reach * reach && !history_is_active(history)) continue;  // out of range: no law call
+                    if (!pair_needs_evaluation(c.overlap[k], range, history)) continue;  // out of range: no law call
                     ContactKinematics<T> kin{c.overlap[k], Vector3<T>(c.normal_x[k], c.normal_y[k], c.normal_z[k]),
                                              Vector3<T>::Zero()};
                     if constexpr (Model::has_tangential) {
@@ -895,7 +927,7 @@ private:
             // Pairs act from a gap of interaction_range on (0 for the paper's laws): count them
             // from there, and never hand a negative overlap to a law that acts only in contact.
             const T range = list_.interaction_range();
-            if (g.overlap <= -range && !history_is_active(history)) return;
+            if (!pair_needs_evaluation(g.overlap, range, history)) return;
             const T overlap = range > T(0) ? g.overlap : std::max(g.overlap, T(0));
             const T k = model_.stiffness(overlap, pair_of(i, j), history);
             if (k > T(0)) bound.add_contact(i, j, k);
