@@ -40,6 +40,7 @@ option(POWDEM_WERROR "Treat warnings as errors in powdem's own tests/examples/be
 # are built): the contact lanes need SIMD selects (SSE4.2, AVX2, AVX-512; contact_lanes.hpp).
 set(POWDEM_ARCH "native" CACHE STRING
     "-march value (with -ffp-contract=off) for powdem's own tests/examples/benchmarks (empty: the compiler's default, baseline x86-64)")
+option(POWDEM_BUILD_DOCS "Define the `docs` target (Doxygen HTML reference), if Doxygen is found" ${PROJECT_IS_TOP_LEVEL})
 option(POWDEM_TEST_STANDALONE_EXAMPLES
        "CTest also builds examples/ standalone against the installed package (label package)" ON)
 
@@ -123,6 +124,11 @@ if(POWDEM_BUILD_TESTS OR POWDEM_BUILD_EXAMPLES OR POWDEM_BUILD_BENCHMARKS)
   include("${PROJECT_SOURCE_DIR}/cmake/PowdemDevOptions.cmake")
 endif()
 
+# The HTML reference (Doxygen): before the tests, which check that it builds.
+if(POWDEM_BUILD_DOCS)
+  include("${PROJECT_SOURCE_DIR}/cmake/PowdemDocs.cmake")
+endif()
+
 if(POWDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -135,7 +141,11 @@ if(POWDEM_BUILD_BENCHMARKS)
 endif()
 
 if(PROJECT_IS_TOP_LEVEL)
+  set(_powdem_docs OFF)
+  if(TARGET docs)
+    set(_powdem_docs ON)
+  endif()
   message(STATUS "powdem ${PROJECT_VERSION}: tests=${POWDEM_BUILD_TESTS} examples=${POWDEM_BUILD_EXAMPLES} "
-                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
+                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} docs=${_powdem_docs} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
                  "build type=${CMAKE_BUILD_TYPE}")
 endif()

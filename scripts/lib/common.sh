@@ -12,6 +12,7 @@ POWDEM_APT_PACKAGES=(
   libeigen3-dev libboost-dev
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
   python3-matplotlib parallel
+  doxygen   # the HTML reference: the `docs` target and its test powdem.docs
 )
 
 POWDEM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
