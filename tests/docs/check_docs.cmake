@@ -9,6 +9,8 @@ foreach(_var IN ITEMS BUILD_DIR HTML_DIR VERSION)
   endif()
 endforeach()
 
+get_filename_component(HTML_DIR "${HTML_DIR}" ABSOLUTE)
+
 execute_process(COMMAND "${CMAKE_COMMAND}" --build "${BUILD_DIR}" --target docs
                 RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
 if(NOT _rc EQUAL 0)
