@@ -20,6 +20,10 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <boost/math/tools/toms748_solve.hpp>
 
@@ -29,6 +33,7 @@
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
+#include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem {
@@ -39,6 +44,16 @@ enum class AdhesionModel : std::uint8_t {
     paper,                    // Eq. 9-13 as published: h_u from Eq. 10, snap at the load maximum (Eq. 13)
     displacement_consistent,  // section 3 (i): h_u + sqrt(2 pi w a / E_pq), fails where dh/da = 0
 };
+
+/// The enumerator's name: "none", "paper" or "displacement_consistent".
+[[nodiscard]] constexpr std::string_view to_string(AdhesionModel model) noexcept {
+    switch (model) {
+        case AdhesionModel::none: return "none";
+        case AdhesionModel::paper: return "paper";
+        case AdhesionModel::displacement_consistent: return "displacement_consistent";
+    }
+    return "unknown";
+}
 
 // Per-contact memory of ElasticPlasticAdhesive. Default-constructed = a pair never touched.
 template <Real T>
@@ -61,6 +76,62 @@ struct ElasticPlasticHistory {
     // moves out of the neighbour list's reach forgets its plastic past and would re-touch as a
     // fresh contact; its flattening is then lost (documented limitation).
     [[nodiscard]] bool active() const noexcept { return in_contact(state); }
+};
+
+/// The elastic unloading branch a contact plastically loaded to h0 follows under
+/// ElasticPlasticAdhesive (docs/theory.md section 3), with every landmark at the value the law's
+/// evaluate() uses: c (Eq. 6), zero load (Eq. 20), the loss of contact (the snap, Eq. 13, or its
+/// displacement-consistent variant) and the re-touch. Made by ElasticPlasticAdhesive::unloading_branch.
+template <Real T>
+struct UnloadingBranch {
+    AdhesionModel adhesion = AdhesionModel::paper;  ///< the law's adhesion model
+    T max_indentation{};                            ///< h0, where the branch starts
+    ElasticUnloading<T> unloading;                  ///< p0, a0, E_pq and w of Eq. 9-12 (w = 0 for AdhesionModel::none)
+    T adhesion_parameter{};                         ///< c (Eq. 6) of the branch; 0 for AdhesionModel::none
+    AdhesionRegime regime = AdhesionRegime::none;   ///< where c stands against the model's limits
+    T detach_radius_ratio{};  ///< x = a/a0 where contact is lost: Eq. 13 (paper), dh/da = 0 (consistent), 0 (none)
+    T detach_overlap{};       ///< the overlap where contact is lost: below it the pair is detached
+    T pull_off_load{};        ///< Eq. 11 at detach_radius_ratio: the last load before the loss (0 without adhesion)
+    std::optional<T> zero_load_radius_ratio;  ///< Eq. 20: x0 where the load is zero (none for c > 0.540)
+    std::optional<T> zero_load_overlap;       ///< the overlap at x0
+    T touch_overlap{};        ///< a detached pair is in contact again above this overlap
+
+    /// h0 - h_u(0) (Eq. 10 at x = 0): the overlap at which the fully recovered surfaces just touch.
+    [[nodiscard]] T residual_overlap() const noexcept { return max_indentation - unloading.full_recovery(); }
+
+    /// The overlap at which the branch has the contact radius ratio x: h0 - h_u(x) (Eq. 9-10), less
+    /// the adhesive punch's own displacement in the displacement-consistent variant (docs/theory.md
+    /// section 3 (i)).
+    [[nodiscard]] T overlap_at(T x) const noexcept {
+        if (adhesion == AdhesionModel::displacement_consistent) {
+            return max_indentation - unloading.consistent_recovered_indentation(x);
+        }
+        return max_indentation - unloading.recovered_indentation(x);
+    }
+
+    /// True when the branch has a tensile part: the law uses adhesion and c > 0.
+    [[nodiscard]] bool adhesive() const noexcept { return adhesion != AdhesionModel::none && adhesion_parameter > T(0); }
+
+    /// Overlaps that resolve the branch, for a plot or a check (unordered; h0 included):
+    /// points + 1 uniform in x from a = a0 down to the loss of contact and, on an adhesive branch,
+    /// points + 1 uniform in x over the tensile part, from 5 % above x0 (Eq. 20) down to just above
+    /// the loss (so that the last attached point sits at the pull-off load), and one just past it.
+    /// The tensile part can be a few 1e-4 of h0 wide (the paper's Fig. 3 contact): uniform steps
+    /// in h would miss it. Throws invalid_parameter for points < 1.
+    [[nodiscard]] std::vector<T> sample_overlaps(int points) const {
+        if (points < 1) throw invalid_parameter("powdem: points = " + std::to_string(points) + " is outside the allowed range [1, +inf)");
+        std::vector<T> h;
+        for (int i = 0; i <= points; ++i) h.push_back(overlap_at(std::lerp(detach_radius_ratio, T(1), T(i) / T(points))));
+        if (!adhesive()) return h;
+        // Relative offsets above the eps/x^2 round-off of the inverse of Eq. 10 (for x >= 0.01):
+        // the point above the loss is still attached, the one below is detached.
+        const T offset = std::max(T(1e-9), T(1e4) * std::numeric_limits<T>::epsilon());
+        const T x_top = zero_load_radius_ratio ? std::min(T(1), *zero_load_radius_ratio * T(1.05)) : T(1);
+        const T x_bottom = detach_radius_ratio * (T(1) + offset);
+        for (int i = 0; i <= points; ++i) h.push_back(overlap_at(std::lerp(x_bottom, x_top, T(i) / T(points))));
+        h.push_back(detach_overlap - offset * unloading.full_recovery());
+        return h;
+    }
 };
 
 template <Real T, AdhesionModel Adhesion = AdhesionModel::paper>
@@ -113,6 +184,37 @@ public:
             settle_detachment(unloading_of(pair, copy, adhesive), copy);
         }
         return {copy.detach_radius_ratio, copy.touch_indentation};
+    }
+
+    /// The unloading branch the contact of `history` follows from its h0 with this pair's
+    /// properties, as evaluate() finds it (the history is not changed): for a history on that
+    /// branch (unloading, detached, reformed) these are its own constants, as long as the pair is
+    /// the one the branch began with (pair_properties_changed restarts it otherwise); for a
+    /// plastic history, the branch its unloading will start. Throws invalid_parameter if the
+    /// contact was never plastic (history.max_indentation = 0): it has no unloading branch.
+    [[nodiscard]] UnloadingBranch<T> unloading_branch(const PairProperties<T>& pair, const history_type& history) const {
+        require_positive("max_indentation", history.max_indentation);
+        history_type branch = history;
+        const ElasticUnloading<T> u = unloading_of(pair, branch, adhesive);
+        begin_unloading(u, branch);  // c, the detachment and the re-touch as at the onset
+        if (!branch.detachment_exact) settle_detachment(u, branch);
+        const T c = branch.adhesion_parameter;
+        const T x_detach = branch.detach_radius_ratio;
+        const std::optional<T> x_zero = zero_load_radius_ratio(c);
+        UnloadingBranch<T> b{.adhesion = Adhesion,
+                             .max_indentation = branch.max_indentation,
+                             .unloading = u,
+                             .adhesion_parameter = c,
+                             .regime = classify_adhesion(c),
+                             .detach_radius_ratio = x_detach,
+                             .detach_overlap = T(0),
+                             .pull_off_load = u.load(x_detach),
+                             .zero_load_radius_ratio = x_zero,
+                             .zero_load_overlap = std::nullopt,
+                             .touch_overlap = branch.touch_indentation};
+        b.detach_overlap = b.overlap_at(x_detach);
+        if (x_zero) b.zero_load_overlap = b.overlap_at(*x_zero);
+        return b;
     }
 
     // Restarts the current unloading branch (state `unloading`) with the pair's w: c (Eq. 6), the

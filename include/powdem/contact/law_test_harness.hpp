@@ -52,11 +52,51 @@ template <Real T>
     return path;
 }
 
-// Drives the law along the path, starting from the given history (default: a fresh contact).
+/// Overlaps of one straight path segment, ordered from h_begin (excluded) to h_end (included):
+/// `points` uniform steps plus every overlap of `extra` within the segment (e.g. where a law
+/// changes branch, from the law's own queries), dropping any within `resolution` of h_begin or of
+/// the overlap before it. The last overlap is h_end exactly; h_begin == h_end gives none.
+/// Throws invalid_parameter for points < 1 or a resolution outside [0, +inf).
+template <Real T>
+[[nodiscard]] std::vector<T> segment_overlaps(T h_begin, T h_end, int points, std::span<const T> extra, T resolution) {
+    if (points < 1) throw invalid_parameter("powdem: points = " + std::to_string(points) + " is outside the allowed range [1, +inf)");
+    require_non_negative("resolution", resolution);
+    if (h_begin == h_end) return {};
+    const T lo = std::min(h_begin, h_end);
+    const T hi = std::max(h_begin, h_end);
+    std::vector<T> h;
+    for (int i = 1; i <= points; ++i) h.push_back(std::lerp(h_begin, h_end, T(i) / T(points)));
+    for (const T v : extra) {
+        if (v >= lo && v <= hi) h.push_back(v);
+    }
+    if (h_end > h_begin) {
+        std::sort(h.begin(), h.end());
+    } else {
+        std::sort(h.begin(), h.end(), std::greater<>());
+    }
+    std::vector<T> out;
+    for (const T v : h) {
+        if (std::abs(v - h_begin) <= resolution) continue;
+        if (!out.empty() && std::abs(v - out.back()) <= resolution) continue;
+        out.push_back(v);
+    }
+    // A near-duplicate of h_end may have taken its place: put h_end itself there.
+    if (out.empty() || out.back() != h_end) {
+        if (!out.empty() && std::abs(out.back() - h_end) <= resolution) {
+            out.back() = h_end;
+        } else {
+            out.push_back(h_end);
+        }
+    }
+    return out;
+}
+
+/// Drives the law along the path from `history` and leaves in it the state reached, so that a
+/// path can be driven piece by piece, each piece chosen from where the last one left the contact.
 template <NormalLaw Law>
-[[nodiscard]] std::vector<LawSample<typename Law::scalar_type>> drive(
+[[nodiscard]] std::vector<LawSample<typename Law::scalar_type>> drive_from(
     const Law& law, const PairProperties<typename Law::scalar_type>& pair,
-    std::span<const typename Law::scalar_type> path, typename Law::history_type history = {}) {
+    std::span<const typename Law::scalar_type> path, typename Law::history_type& history) {
     std::vector<LawSample<typename Law::scalar_type>> samples;
     samples.reserve(path.size());
     for (const auto h : path) {
@@ -64,6 +104,14 @@ template <NormalLaw Law>
         samples.push_back({h, r.force, r.contact_radius, law.stiffness(h, pair, history), r.state});
     }
     return samples;
+}
+
+/// Drives the law along the path, starting from the given history (default: a fresh contact).
+template <NormalLaw Law>
+[[nodiscard]] std::vector<LawSample<typename Law::scalar_type>> drive(
+    const Law& law, const PairProperties<typename Law::scalar_type>& pair,
+    std::span<const typename Law::scalar_type> path, typename Law::history_type history = {}) {
+    return drive_from(law, pair, path, history);
 }
 
 template <Real T>
