@@ -342,3 +342,72 @@ TEMPLATE_TEST_CASE("harness: coulomb_ratios passes CoulombFriction and catches a
     REQUIRE(std::isinf(harness::coulomb_ratios(UncappedFriction<T>{T(0.1)}, pair, n, std::span<const harness::TangentialStep<T>>(zero_load)).front()));
     REQUIRE(harness::coulomb_ratios(powdem::CoulombFriction<T>(T(0.1)), pair, n, std::span<const harness::TangentialStep<T>>(zero_load)).front() == T(0));
 }
+
+TEMPLATE_TEST_CASE("harness: drive_from continues from the caller's history and leaves the state reached in it",
+                   "[contact][harness]", float, double) {
+    using T = TestType;
+    const auto pair = fig3_pair<T>();
+    const BilinearSpring<T> law{T(1e6), T(2e6)};  // its force depends on the previous overlap
+    const auto path = harness::piecewise_linear_path<T>(std::vector<T>{T(0), T(1e-6), T(0.5e-6), T(0.8e-6)}, 10);
+    const auto whole = harness::drive(law, pair, std::span<const T>(path));
+    // The same path in two pieces, the second starting where the first left the history.
+    typename BilinearSpring<T>::history_type history;
+    const std::size_t split = 15;  // on the unloading segment: the second piece must know it unloads
+    auto pieces = harness::drive_from(law, pair, std::span<const T>(path).first(split), history);
+    REQUIRE(history.previous == path[split - 1]);
+    const auto rest = harness::drive_from(law, pair, std::span<const T>(path).subspan(split), history);
+    pieces.insert(pieces.end(), rest.begin(), rest.end());
+    REQUIRE(history.previous == path.back());
+    REQUIRE(pieces.size() == whole.size());
+    for (std::size_t i = 0; i < whole.size(); ++i) {
+        INFO("sample " << i << " at h = " << path[i]);
+        REQUIRE(pieces[i].force == whole[i].force);
+        REQUIRE(pieces[i].state == whole[i].state);
+        REQUIRE(pieces[i].stiffness == whole[i].stiffness);
+    }
+    // drive (by value) leaves the caller's history alone.
+    typename BilinearSpring<T>::history_type kept{T(3e-6)};
+    (void)harness::drive(law, pair, std::span<const T>(path), kept);
+    REQUIRE(kept.previous == T(3e-6));
+}
+
+TEMPLATE_TEST_CASE("harness: segment_overlaps orders uniform steps and extra overlaps along the segment",
+                   "[contact][harness]", float, double) {
+    using T = TestType;
+    const T resolution = T(1e-3);
+    for (const bool descending : {false, true}) {
+        const T begin = descending ? T(2) : T(1);
+        const T end = descending ? T(1) : T(2);
+        INFO((descending ? "descending" : "ascending") << " segment");
+        // No extras: the uniform steps, h_begin excluded, h_end exactly last.
+        const auto plain = harness::segment_overlaps<T>(begin, end, 4, {}, resolution);
+        REQUIRE(plain.size() == 4);
+        REQUIRE(plain.back() == end);
+        REQUIRE(std::abs(plain.front() - (begin + (end - begin) / T(4))) <= 4 * eps<T>);
+        // Extras: inside kept in order, outside dropped, within the resolution of a neighbour (or of
+        // h_begin) dropped, and one within the resolution of h_end leaves h_end itself last.
+        const T inward = end - begin;  // +1 or -1
+        const std::vector<T> extra{T(1.1), T(0.5), T(2.5), T(1.8), T(1.25) + resolution / 2,
+                                   begin + inward * resolution / 2, end - inward * resolution / 4};
+        const auto h = harness::segment_overlaps<T>(begin, end, 4, extra, resolution);
+        REQUIRE(h.back() == end);
+        for (std::size_t i = 1; i < h.size(); ++i) {
+            INFO("overlap " << i << " = " << h[i]);
+            REQUIRE((descending ? h[i] < h[i - 1] : h[i] > h[i - 1]));
+            REQUIRE(std::abs(h[i] - h[i - 1]) > resolution);
+        }
+        REQUIRE(std::abs(h.front() - begin) > resolution);
+        const auto has = [&](T v) { return std::find(h.begin(), h.end(), v) != h.end(); };
+        REQUIRE(has(T(1.1)));
+        REQUIRE(has(T(1.8)));
+        REQUIRE(!has(T(0.5)));
+        REQUIRE(!has(T(2.5)));
+        REQUIRE(has(T(1.25)) != has(T(1.25) + resolution / 2));  // near-duplicates: the first along the segment stays
+        REQUIRE(h.size() == 6);                                   // 4 steps + 1.1 + 1.8
+    }
+    REQUIRE(harness::segment_overlaps<T>(T(1), T(1), 4, {}, resolution).empty());
+    REQUIRE_THROWS_AS(harness::segment_overlaps<T>(T(0), T(1), 0, {}, resolution), powdem::invalid_parameter);
+    REQUIRE_THROWS_AS(harness::segment_overlaps<T>(T(0), T(1), 4, {}, -resolution), powdem::invalid_parameter);
+    REQUIRE_THROWS_AS(harness::segment_overlaps<T>(T(0), T(1), 4, {}, std::numeric_limits<T>::quiet_NaN()),
+                      powdem::invalid_parameter);
+}
