@@ -1,48 +1,35 @@
-// contact_curve: one contact between two spheres driven through a prescribed path of overlaps by
-// powdem's chained normal law ElasticPlasticAdhesive (docs/theory.md sections 2-3): Hertz loading,
-// plastic similarity loading (Eq. 4-5), Mesarovic-Johnson elastic unloading with adhesion
-// (Eq. 9-12), snap (Eq. 13), separation, re-contact and plastic reloading past h0.
-//
-// With no arguments it runs the paper's Fig. 3 contact (docs/theory.md section 8: E = 120 GPa,
-// nu = 0.34, Sigma = 400 MPa, R = 150 um for both spheres, w = 0.5 J/m^2, h0/R = 0.15): load to h0,
-// then unload until the surfaces have separated. It writes into --out-dir (default: the current directory)
-//   contact_curve.csv       one row per path point: h, N, a, state (SI units), h_over_h0, N_over_N0,
-//                           x = a/a0 and the path segment; h0, a0 and N0 = pi p0 a0^2 are those of the
-//                           reference indentation h0 = (--max-indentation) * (--radius-1).
-//   contact_curve_fig2.csv  the paper's Fig. 2: N/N0 (Eq. 12) against h_u/h_u(0) = sqrt(1 - x^2)
-//                           (Eq. 10) for each c of --fig2-c down to its snap (Eq. 13), and for c = 0.
-//   contact_curve.png, contact_curve_fig2.png  by plot_contact_curve.py (matplotlib), unless --no-plot.
-// and prints a summary of the last unloading branch: a0, N0, c (Eq. 6) and its regime, the snap
-// (exact and Eq. 13 approximation), the pull-off load, the residual overlap, zero load (Eq. 20).
-//
-// The law describes its own branches (ElasticPlasticAdhesive::unloading_branch) and powdem::harness
-// drives it. Every path segment gets --points steps uniform in h; a segment down an adhesive
-// unloading branch also gets the branch's sample_overlaps(--points), which resolve its tensile part
-// (a few 1e-4 of h0 wide for the Fig. 3 contact); a segment from a detached state a point on either
-// side of the re-touch; a loading segment through the Hertz range --points/4 more there.
-//
-// Exit codes: 0 success (also when only the plot could not be made, unless --plot was given);
-// 1 a run-time failure (cannot write the output, the required plot failed); 2 bad arguments.
+// contact_curve: one contact between two spheres driven through a path of overlaps by powdem's
+// normal law ElasticPlasticAdhesive (docs/theory.md sections 2-3): Hertz loading, plastic
+// similarity loading (Eq. 4-5), elastic unloading with adhesion (Eq. 9-12), snap (Eq. 13),
+// separation, re-contact and plastic reloading past h0. With no arguments, the paper's Fig. 3
+// contact (docs/theory.md section 8) is loaded to h0 = 0.15 R and unloaded until it separates.
+// Written into --out-dir:
+//   contact_curve.csv       per path point h, N, a, state (SI), h_over_h0, N_over_N0, x = a/a0 and
+//                           the segment; h0, a0, N0 of the reference h0 = (--max-indentation) R1
+//   contact_curve_fig2.csv  the paper's Fig. 2: Eq. 12 against h_u/h_u(0) (Eq. 10), c = 0 and --fig2-c
+//   contact_curve.png, contact_curve_fig2.png  by plot_contact_curve.py (matplotlib), unless --no-plot
+// and a summary of the last unloading branch as the law reports it (unloading_branch): a0, N0,
+// c (Eq. 6), the snap, the pull-off load, zero load (Eq. 20), the loss of contact and re-touch.
+// powdem::harness drives the law: --points steps per segment, plus the branch's sample_overlaps
+// going down an adhesive branch (its tensile part is a few 1e-4 of h0 wide), a point either side
+// of the re-touch from a detached state, and --points/4 over the Hertz range when loading.
+// Exit codes: 0 success (also when only the plot failed, unless --plot); 1 run-time failure; 2 bad arguments.
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
+#include <ranges>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#if !defined(_WIN32)
-#include <sys/wait.h>
-#endif
 
 #include <CLI/CLI.hpp>
 
@@ -56,10 +43,9 @@
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/core/error.hpp"
 
-// Set by CMakeLists.txt; the fallbacks keep a hand build (g++ contact_curve.cpp) working.
-#ifndef CONTACT_CURVE_PLOT_SCRIPT
-#define CONTACT_CURVE_PLOT_SCRIPT ""
-#endif
+#include "plot_script.hpp"
+
+// Set by CMakeLists.txt; the fallback keeps a hand build (g++ contact_curve.cpp) working.
 #ifndef CONTACT_CURVE_PYTHON
 #define CONTACT_CURVE_PYTHON "/usr/bin/python3"
 #endif
@@ -75,15 +61,10 @@ using Loading = powdem::PlasticSimilarity<double>;
 using History = powdem::ElasticPlasticHistory<double>;
 using Branch = powdem::UnloadingBranch<double>;
 
-constexpr int exit_ok = 0;
-constexpr int exit_failure = 1;
-constexpr int exit_usage = 2;
+enum ExitCode { exit_ok = 0, exit_failure = 1, exit_usage = 2 };
 
 // A bad command-line argument: reported with the option it came from, exit code 2.
-class usage_error : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+struct usage_error : std::runtime_error { using std::runtime_error::runtime_error; };
 
 struct Options {
     double radius_1 = 150e-6;
@@ -96,8 +77,7 @@ struct Options {
     double max_indentation = 0.15;  // h0 / R_1
     std::vector<std::string> path{"0", "1", "sep"};  // --path split at its commas
     int points = 200;
-    std::vector<double> fig2_c{0.01, 0.1};
-    std::string fig2_c_text = "0.01,0.1";  // as given, for the summary
+    std::vector<std::string> fig2_c{"0.01", "0.1"};  // --fig2-c split at its commas
     std::string out_dir = ".";
     bool no_plot = false;
     bool require_plot = false;
@@ -108,24 +88,29 @@ struct Options {
 const std::map<std::string, AdhesionModel> laws{
     {"paper", AdhesionModel::paper}, {"consistent", AdhesionModel::displacement_consistent}, {"none", AdhesionModel::none}};
 
-// A waypoint of --path in units of the reference indentation h0, or "sep": an overlap just past
-// the separation of the branch the contact is on when the path reaches it.
-struct Waypoint {
-    bool separation = false;
-    double value = 0;  // h / h0 unless separation
-};
+// --path's waypoints in units of the reference indentation h0; nullopt for "sep": an overlap just
+// past the separation of the branch the contact is on when the path reaches it.
+using Waypoint = std::optional<double>;
+
+// An item of a comma list as a number: std::strtod rounds to the nearest double (CLI11's strtold
+// and cast can be an ulp off), as the lists always were read.
+std::optional<double> to_number(const std::string& item) {
+    const std::string t = CLI::detail::trim_copy(item);
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    return !t.empty() && end == t.c_str() + t.size() ? std::optional(v) : std::nullopt;
+}
 
 std::vector<Waypoint> parse_path(const std::vector<std::string>& items, const std::string& text) {
     if (items.size() < 2) throw usage_error("--path = \"" + text + "\": needs at least 2 comma-separated waypoints (in units of h0)");
     std::vector<Waypoint> path;
     for (std::size_t i = 0; i < items.size(); ++i) {
         const std::string t = CLI::detail::trim_copy(items[i]);
-        double v = 0;
         if (t == "sep" || t == "separation") {
             if (i == 0) throw usage_error("--path = \"" + text + "\": the first waypoint must be a number, not '" + t + "'");
-            path.push_back({true, 0});
-        } else if (CLI::detail::lexical_cast(t, v) && std::isfinite(v)) {
-            path.push_back({false, v});
+            path.push_back(std::nullopt);
+        } else if (const auto v = to_number(t); v && std::isfinite(*v)) {
+            path.push_back(v);
         } else {
             throw usage_error("--path = \"" + text + "\": waypoint " + std::to_string(i + 1) + " ('" + t +
                               "') is neither a finite number (h/h0) nor 'sep'");
@@ -139,12 +124,9 @@ std::vector<Waypoint> parse_path(const std::vector<std::string>& items, const st
     const std::string what = e.what();
     const std::string n = std::to_string(particle);
     const std::pair<const char*, std::string> fields[] = {
-        {"youngs_modulus", "--youngs-modulus-" + n}, {"poisson_ratio", "--poisson-ratio-" + n},
-        {"yield_stress", "--yield-stress-" + n},     {"work_of_adhesion", "--work-of-adhesion"},
-        {"radius_p", "--radius-1"},                  {"radius_q", "--radius-2"},
-        {"similarity_constant", "--similarity-constant"}, {"max_indentation", "--max-indentation"},
-        {"fig2_c", "--fig2-c"},
-    };
+        {"youngs_modulus", "--youngs-modulus-" + n}, {"poisson_ratio", "--poisson-ratio-" + n}, {"yield_stress", "--yield-stress-" + n},
+        {"work_of_adhesion", "--work-of-adhesion"}, {"radius_p", "--radius-1"}, {"radius_q", "--radius-2"},
+        {"similarity_constant", "--similarity-constant"}, {"max_indentation", "--max-indentation"}, {"fig2_c", "--fig2-c"}};
     for (const auto& [field, option] : fields) {
         if (what.find(std::string("powdem: ") + field + " =") != std::string::npos) {
             throw usage_error("invalid value for " + option + ": " + what);
@@ -199,13 +181,12 @@ Driven drive_path(const std::vector<Waypoint>& waypoints, const Options& o, cons
     auto drive = [&](const std::vector<double>& overlaps, int segment) {
         for (const auto& s : harness::drive_from(law, pair, std::span<const double>(overlaps), history)) out.rows.push_back({s, segment});
     };
-    double h = waypoints.front().value * h_unit;
+    double h = *waypoints.front() * h_unit;
     drive({h}, 0);
     for (std::size_t s = 1; s < waypoints.size(); ++s) {
-        double target = waypoints[s].value * h_unit;
-        if (waypoints[s].separation) {  // 1 % of h0 below where the current branch loses contact (Hertz: h = 0)
-            target = (history.max_indentation > 0 ? law.unloading_branch(pair, history).detach_overlap : 0.0) - 0.01 * h_unit;
-        }
+        // "sep": 1 % of h0 below where the current branch loses contact (h = 0 on Hertz)
+        const double loss = history.max_indentation > 0 ? law.unloading_branch(pair, history).detach_overlap : 0.0;
+        const double target = waypoints[s] ? *waypoints[s] * h_unit : loss - 0.01 * h_unit;
         drive(sample_segment(h, target, o, law, pair, history, h_unit), static_cast<int>(s));
         h = target;
     }
@@ -238,23 +219,15 @@ void write_contact_csv(const fs::path& file, const std::vector<Row>& rows, doubl
     close_csv(out, file);
 }
 
-// Fig. 2: Eq. 12 against h_u/h_u(0) = sqrt(1 - x^2) (Eq. 10) from x = 1 down to the snap (Eq. 13),
-// with as many points again over the tensile part (from 5 % above x0 of Eq. 20 down to the snap).
+// Fig. 2 (Eq. 12 against Eq. 10) for c = 0 and each c of --fig2-c, each curve down to its snap.
 void write_fig2_csv(const fs::path& file, std::vector<double> cs, int points) {
     auto out = open_csv(file, "c,x,hu_over_hu0,N_over_N0,snap");
     if (std::find(cs.begin(), cs.end(), 0.0) == cs.end()) cs.insert(cs.begin(), 0.0);  // cohesionless reference
     for (const double c : cs) {
-        const double x_snap = c > 0 ? powdem::snap_radius_ratio(c) : 0.0;
-        const auto x_zero = powdem::zero_load_radius_ratio(c);
-        std::vector<double> xs;
-        for (int i = 0; i <= points; ++i) xs.push_back(std::lerp(x_snap, 1.0, double(i) / points));
-        const double top = x_zero ? std::min(1.0, *x_zero * 1.05) : 1.0;
-        for (int i = 0; i <= points && c > 0; ++i) xs.push_back(std::lerp(x_snap, top, double(i) / points));
-        std::sort(xs.begin(), xs.end(), std::greater<>());
-        xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-        for (const double x : xs) {
-            out << c << ',' << x << ',' << std::sqrt((1 - x) * (1 + x)) << ',' << powdem::normalised_unloading_load(x, c)
-                << ',' << (c > 0 && x == x_snap ? 1 : 0) << '\n';
+        const auto curve = powdem::normalised_unloading_curve(c, points);
+        for (const auto& p : curve) {
+            out << c << ',' << p.radius_ratio << ',' << p.recovered_ratio << ',' << p.load_ratio << ','
+                << (c > 0 && &p == &curve.back() ? 1 : 0) << '\n';  // the last point is the snap
         }
     }
     close_csv(out, file);
@@ -268,13 +241,13 @@ void print_branch_summary(const Branch& b, const Pair& pair, const std::vector<R
     const double h0 = b.max_indentation;
     const double a0 = u.plastic_contact_radius();
     const double n0 = u.initial_load();
-    std::printf("end of plastic loading (the last unloading branch of the path):\n");
-    std::printf("  h0                = %.6g m   (h0/h0_ref = %.6g)\n", h0, h0 / h_unit);
-    std::printf("  a0                = %.6g m   (Eq. 5: a0^2 = 2 c2 r_pq h0)\n", a0);
-    std::printf("  N0                = %.6g N   (pi p0 a0^2)\n", n0);
-    std::printf("  h_u(0)            = %.6g m   (Eq. 10: 2 p0 a0 / E_pq; h_u(0)/h0 = %.6g)\n", u.full_recovery(),
-                u.full_recovery() / h0);
-    std::printf("  residual overlap  = %.6g m   (h0 - h_u(0); h/h0 = %.6g)\n", b.residual_overlap(), b.residual_overlap() / h0);
+    std::printf("end of plastic loading (the last unloading branch of the path):\n"
+                "  h0                = %.6g m   (h0/h0_ref = %.6g)\n"
+                "  a0                = %.6g m   (Eq. 5: a0^2 = 2 c2 r_pq h0)\n"
+                "  N0                = %.6g N   (pi p0 a0^2)\n"
+                "  h_u(0)            = %.6g m   (Eq. 10: 2 p0 a0 / E_pq; h_u(0)/h0 = %.6g)\n"
+                "  residual overlap  = %.6g m   (h0 - h_u(0); h/h0 = %.6g)\n",
+                h0, h0 / h_unit, a0, n0, u.full_recovery(), u.full_recovery() / h0, b.residual_overlap(), b.residual_overlap() / h0);
 
     // The pair's c, also under --law none (whose branch has none).
     const double c = powdem::adhesion_parameter(pair.work_of_adhesion, pair.effective_modulus, pair.contact_pressure(), a0);
@@ -297,13 +270,12 @@ void print_branch_summary(const Branch& b, const Pair& pair, const std::vector<R
     const double x_snap = u.snap_radius_ratio();
     const double x_approx = powdem::snap_radius_ratio_approx(b.adhesion_parameter);
     const double n_snap = u.snap_load();
-    std::printf("  snap (Eq. 13)     exact:  x = a/a0 = %.8g, h = %.8g m (h/h0 = %.8g)\n", x_snap, b.overlap_at(x_snap),
-                b.overlap_at(x_snap) / h0);
-    std::printf("                    approx: x = (9(pi-2)c/4)^(1/3) = %.8g  (%+.3g %% from exact)\n", x_approx,
-                100 * (x_approx / x_snap - 1));
-    std::printf("  pull-off load     = %.6g N   (N_u(x_snap), Eq. 11; N/N0 = %.6g)\n", n_snap, n_snap / n0);
-    std::printf("                      small-c limit -(3/pi)(pi-2)c N0 = %.6g N\n",
-                powdem::pull_off_load_ratio_asymptote(b.adhesion_parameter) * n0);
+    std::printf("  snap (Eq. 13)     exact:  x = a/a0 = %.8g, h = %.8g m (h/h0 = %.8g)\n"
+                "                    approx: x = (9(pi-2)c/4)^(1/3) = %.8g  (%+.3g %% from exact)\n"
+                "  pull-off load     = %.6g N   (N_u(x_snap), Eq. 11; N/N0 = %.6g)\n"
+                "                      small-c limit -(3/pi)(pi-2)c N0 = %.6g N\n",
+                x_snap, b.overlap_at(x_snap), b.overlap_at(x_snap) / h0, x_approx, 100 * (x_approx / x_snap - 1), n_snap,
+                n_snap / n0, powdem::pull_off_load_ratio_asymptote(b.adhesion_parameter) * n0);
     if (b.zero_load_overlap) {
         std::printf("  zero load (Eq. 20) x0 = (a/a0)_0 = %.8g, at h = %.8g m (h/h0 = %.8g)\n", *b.zero_load_radius_ratio,
                     *b.zero_load_overlap, *b.zero_load_overlap / h0);
@@ -317,122 +289,56 @@ void print_branch_summary(const Branch& b, const Pair& pair, const std::vector<R
     std::printf("  contact lost at h = %.8g m (h/h0 = %.8g); touches again above h/h0 = %.8g\n", b.detach_overlap,
                 b.detach_overlap / h0, b.touch_overlap / h0);
 
-    // The tensile rows of the last branch: from the last plastic row on, while unloading.
-    auto it = std::find_if(rows.rbegin(), rows.rend(), [](const Row& r) { return r.sample.state == NormalState::plastic; }).base();
-    int tensile = 0;
-    harness::LawSample<double> lowest{};
-    for (; it != rows.end() && it->sample.state == NormalState::unloading; ++it) {
-        tensile += it->sample.force < 0;
-        if (it->sample.force < lowest.force) lowest = it->sample;
-    }
+    // The rows of the last branch: after the last plastic row, while unloading.
+    const auto is = [](NormalState state) { return [state](const Row& r) { return r.sample.state == state; }; };
+    const auto branch = std::ranges::subrange(std::find_if(rows.rbegin(), rows.rend(), is(NormalState::plastic)).base(), rows.end()) |
+                        std::views::take_while(is(NormalState::unloading));
+    const auto tensile = std::ranges::count_if(branch, [](const Row& r) { return r.sample.force < 0; });
     if (tensile > 0) {
+        const auto lowest = std::ranges::min(branch, {}, [](const Row& r) { return r.sample.force; }).sample;
         std::printf("  driven path: %d rows with N < 0 before the contact is lost; min N = %.8g N at h/h0 = %.8g"
                     " (%+.2e relative to the pull-off load)\n",
-                    tensile, lowest.force, lowest.overlap / h0, lowest.force / n_snap - 1);
+                    int(tensile), lowest.force, lowest.overlap / h0, lowest.force / n_snap - 1);
     } else {
         std::printf("  driven path: the last branch was not unloaded into its tensile part\n");
     }
 }
 
 // ---------------------------------------------------------------------------------------------
-// Plot
-
-std::string shell_quote(const std::string& s) {
-#if defined(_WIN32)
-    return "\"" + s + "\"";
-#else
-    std::string out = "'";
-    for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return out + "'";
-#endif
-}
-
-// The plot script: --plot-script, else beside the executable (copied there at build time; keep
-// them together when installing), else in the source tree this binary was configured from.
-std::optional<fs::path> find_plot_script(const Options& o, const char* argv0) {
-    if (!o.plot_script.empty()) return fs::path(o.plot_script);
-    std::error_code ec;
-    fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) self = argv0 && fs::path(argv0).has_parent_path() ? fs::absolute(argv0, ec) : fs::path();
-    const fs::path beside = self.parent_path() / "plot_contact_curve.py";
-    if (fs::is_regular_file(beside, ec)) return beside;
-    const fs::path configured(CONTACT_CURVE_PLOT_SCRIPT);
-    if (!configured.empty() && fs::is_regular_file(configured, ec)) return configured;
-    return std::nullopt;
-}
-
-// Returns true when the PNGs were written.
-bool make_plots(const Options& o, const char* argv0, const fs::path& fig3_csv, const fs::path& fig2_csv) {
-    const auto script = find_plot_script(o, argv0);
-    std::error_code ec;
-    if (!script) {
-        std::fprintf(stderr, "contact_curve: plot skipped: plot_contact_curve.py not found (beside the executable or at '%s'); "
-                             "pass --plot-script\n", CONTACT_CURVE_PLOT_SCRIPT);
-        return false;
-    }
-    if (!fs::is_regular_file(*script, ec)) {
-        std::fprintf(stderr, "contact_curve: plot skipped: plot script '%s' not found\n", script->string().c_str());
-        return false;
-    }
-    if (fs::path(o.python).is_absolute() && !fs::exists(o.python, ec)) {
-        std::fprintf(stderr, "contact_curve: plot skipped: python interpreter '%s' not found (pass --python)\n", o.python.c_str());
-        return false;
-    }
-    const std::string command = shell_quote(o.python) + " " + shell_quote(script->string()) + " --fig3 " +
-                                shell_quote(fig3_csv.string()) + " --fig2 " + shell_quote(fig2_csv.string()) +
-                                " --out-dir " + shell_quote(fig3_csv.parent_path().string());
-    std::fflush(stdout);
-    const int status = std::system(command.c_str());
-#if defined(_WIN32)
-    const int code = status;
-#else
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-#endif
-    if (code == 0) return true;
-    if (code == 3) {
-        std::fprintf(stderr, "contact_curve: plot skipped: matplotlib is not available to '%s' "
-                             "(Debian: apt-get install python3-matplotlib); the CSV files are written\n", o.python.c_str());
-    } else if (code == 127) {
-        std::fprintf(stderr, "contact_curve: plot skipped: could not run '%s' (pass --python)\n", o.python.c_str());
-    } else {
-        std::fprintf(stderr, "contact_curve: plot failed: '%s' exited with %d\n", command.c_str(), code);
-    }
-    return false;
-}
-
-// ---------------------------------------------------------------------------------------------
 
 int run(const Options& o, bool paper_contact, const char* argv0) {
     // Validate everything first, naming the option of every bad value.
-    for (const int particle : {1, 2}) {
-        try {
-            powdem::validate(particle == 1 ? o.material_1 : o.material_2);
-        } catch (const powdem::invalid_parameter& e) {
-            rethrow_as_option_error(e, particle);
-        }
-    }
     Pair pair;
     std::optional<Loading> loading_storage;
+    const std::string fig2_text = CLI::detail::join(o.fig2_c);
+    std::vector<double> fig2_c;
+    int particle = 1;  // whose material is checked (0: neither)
     try {
+        powdem::validate(o.material_1);
+        particle = 2;
+        powdem::validate(o.material_2);
+        particle = 0;
         pair = powdem::make_pair_properties(o.material_1, o.radius_1, o.material_2, o.radius_2, o.work_of_adhesion);
         loading_storage.emplace(o.similarity_constant);
         // h0/R_1 in (0, 1): an overlap beyond the first radius is not a contact of two spheres.
         powdem::require_in_range("max_indentation", o.max_indentation, 0.0, powdem::Bound::open, 1.0, powdem::Bound::open);
         // Eq. 12 holds for any c >= 0; beyond c = 2 separation is by bulk plastic flow (docs/theory.md section 3).
-        for (const double c : o.fig2_c) {
-            powdem::require_in_range("fig2_c", c, 0.0, powdem::Bound::closed, powdem::plastic_separation_adhesion_limit<double>,
-                                     powdem::Bound::closed);
+        for (const auto& item : o.fig2_c) {
+            const auto c = to_number(item);
+            if (!c) throw usage_error("--fig2-c = \"" + fig2_text + "\": '" + CLI::detail::trim_copy(item) + "' is not a number");
+            fig2_c.push_back(powdem::require_in_range("fig2_c", *c, 0.0, powdem::Bound::closed,
+                                                      powdem::plastic_separation_adhesion_limit<double>, powdem::Bound::closed));
         }
     } catch (const powdem::invalid_parameter& e) {
-        rethrow_as_option_error(e, 0);
+        rethrow_as_option_error(e, particle);
     }
     const Loading& loading = *loading_storage;
     const std::string path_text = CLI::detail::join(o.path);
     const auto waypoints = parse_path(o.path, path_text);
     const double h_unit = o.max_indentation * o.radius_1;  // the reference indentation h0
     for (const auto& w : waypoints) {
-        if (!w.separation && !(w.value * h_unit < o.radius_1 + o.radius_2)) {
-            throw usage_error("--path = \"" + path_text + "\": waypoint " + std::to_string(w.value) +
+        if (w && !(*w * h_unit < o.radius_1 + o.radius_2)) {
+            throw usage_error("--path = \"" + path_text + "\": waypoint " + std::to_string(*w) +
                               " h0 is an overlap beyond the sum of the radii");
         }
     }
@@ -456,14 +362,10 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
     if (!(h_unit > h_y)) std::printf("note: h0 <= h_y, the reference indentation is elastic: N0 and a0 below are Hertz values\n");
     std::printf("reference: h0 = %.6g m, a0 = %.6g m, N0 = %.6g N\n", h_unit, a0_ref, n0_ref);
 
-    Driven driven;
-    switch (law) {
-        case AdhesionModel::none: driven = drive_path<AdhesionModel::none>(waypoints, o, loading, pair, h_unit); break;
-        case AdhesionModel::paper: driven = drive_path<AdhesionModel::paper>(waypoints, o, loading, pair, h_unit); break;
-        case AdhesionModel::displacement_consistent:
-            driven = drive_path<AdhesionModel::displacement_consistent>(waypoints, o, loading, pair, h_unit);
-            break;
-    }
+    const auto drive = law == AdhesionModel::none    ? drive_path<AdhesionModel::none>
+                       : law == AdhesionModel::paper ? drive_path<AdhesionModel::paper>
+                                                     : drive_path<AdhesionModel::displacement_consistent>;
+    const Driven driven = drive(waypoints, o, loading, pair, h_unit);
     if (driven.last_branch) {
         print_branch_summary(*driven.last_branch, pair, driven.rows, h_unit);
     } else {
@@ -477,12 +379,12 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
     const fs::path fig3_csv = dir / "contact_curve.csv";
     const fs::path fig2_csv = dir / "contact_curve_fig2.csv";
     write_contact_csv(fig3_csv, driven.rows, h_unit, n0_ref, a0_ref);
-    write_fig2_csv(fig2_csv, o.fig2_c, o.points);
+    write_fig2_csv(fig2_csv, fig2_c, o.points);
     std::printf("wrote %s (%zu rows) and %s (c = 0 and %s)\n", fig3_csv.string().c_str(), driven.rows.size(),
-                fig2_csv.string().c_str(), o.fig2_c_text.c_str());
+                fig2_csv.string().c_str(), fig2_text.c_str());
 
     if (o.no_plot) return exit_ok;
-    if (make_plots(o, argv0, fig3_csv, fig2_csv)) {
+    if (contact_curve::make_plots(o.python, o.plot_script, argv0, fig3_csv, fig2_csv)) {
         std::printf("wrote %s and %s\n", (dir / "contact_curve.png").string().c_str(), (dir / "contact_curve_fig2.png").string().c_str());
         return exit_ok;
     }
@@ -520,7 +422,7 @@ int main(int argc, char** argv) {
             ->delimiter(','),
     };
     app.add_option("--points", o.points, "points per path segment (more are added in the tensile part)")->check(CLI::Range(2, 10000000));
-    auto* fig2 = app.add_option("--fig2-c", o.fig2_c, "comma-separated adhesion parameters c of the Fig. 2 curves")->delimiter(',');
+    app.add_option("--fig2-c", o.fig2_c, "comma-separated adhesion parameters c of the Fig. 2 curves")->delimiter(',');
     app.add_option("--out-dir", o.out_dir, "output folder (created if missing)");
     auto* no_plot = app.add_flag("--no-plot", o.no_plot, "write the CSV files only");
     app.add_flag("--plot", o.require_plot, "fail (exit 1) if the plot cannot be made")->excludes(no_plot);
@@ -536,18 +438,12 @@ int main(int argc, char** argv) {
         const int code = app.exit(e);  // prints the message (or the help)
         return code == 0 ? exit_ok : exit_usage;
     }
-    if (fig2->count() > 0) o.fig2_c_text = CLI::detail::join(fig2->results());
     const bool paper_contact = std::none_of(physics.begin(), physics.end(), [](const CLI::Option* p) { return p->count() > 0; });
     try {
         return run(o, paper_contact, argc > 0 ? argv[0] : nullptr);
-    } catch (const usage_error& e) {
-        std::cerr << "contact_curve: error: " << e.what() << "\nRun with --help for more information.\n";
-        return exit_usage;
-    } catch (const powdem::invalid_parameter& e) {
-        std::cerr << "contact_curve: error: " << e.what() << "\nRun with --help for more information.\n";
-        return exit_usage;
     } catch (const std::exception& e) {
-        std::cerr << "contact_curve: error: " << e.what() << '\n';
-        return exit_failure;
+        const bool usage = dynamic_cast<const usage_error*>(&e) || dynamic_cast<const powdem::invalid_parameter*>(&e);
+        std::fprintf(stderr, "contact_curve: error: %s\n%s", e.what(), usage ? "Run with --help for more information.\n" : "");
+        return usage ? exit_usage : exit_failure;
     }
 }

@@ -8,9 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <boost/math/tools/toms748_solve.hpp>
 
@@ -106,6 +109,38 @@ template <Real T>
     const auto tolerance = boost::math::tools::eps_tolerance<T>(std::numeric_limits<T>::digits - 2);
     const auto [lo, hi] = boost::math::tools::toms748_solve(g, T(0), T(1), -s, g1, tolerance, iterations);
     return lo + (hi - lo) / T(2);
+}
+
+/// One point of the normalised unloading curve of Eq. 12 (the paper's Fig. 2).
+template <Real T>
+struct NormalisedUnloadingPoint {
+    T radius_ratio;     ///< x = a / a0
+    T recovered_ratio;  ///< h_u / h_u(0) = sqrt(1 - x^2) (Eq. 10)
+    T load_ratio;       ///< N_u / N0 (Eq. 12)
+};
+
+/// The paper's Fig. 2 for the adhesion parameter c: Eq. 12 against Eq. 10, x falling from 1 to
+/// the snap (Eq. 13; to 0 for c = 0), at points + 1 radius ratios uniform in x and, for c > 0, as
+/// many again over the tensile part, from 5 % above x0 of Eq. 20 (from 1 if it has no root) down
+/// to the snap, which it can otherwise miss (a few 1e-3 of x wide for small c); no repeats. The
+/// last point is the snap. Throws invalid_parameter for c outside [0, +inf) or points < 1.
+template <Real T>
+[[nodiscard]] std::vector<NormalisedUnloadingPoint<T>> normalised_unloading_curve(T c, int points) {
+    require_non_negative("adhesion_parameter", c);
+    if (points < 1) throw invalid_parameter("powdem: points = " + std::to_string(points) + " is outside the allowed range [1, +inf)");
+    const T x_snap = c > T(0) ? snap_radius_ratio(c) : T(0);
+    std::vector<T> xs;
+    for (int i = 0; i <= points; ++i) xs.push_back(std::lerp(x_snap, T(1), T(i) / T(points)));
+    if (c > T(0)) {
+        const auto x_zero = zero_load_radius_ratio(c);
+        const T top = x_zero ? std::min(T(1), *x_zero * T(1.05)) : T(1);
+        for (int i = 0; i <= points; ++i) xs.push_back(std::lerp(x_snap, top, T(i) / T(points)));
+    }
+    std::sort(xs.begin(), xs.end(), std::greater<>());
+    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    std::vector<NormalisedUnloadingPoint<T>> curve;
+    for (const T x : xs) curve.push_back({x, std::sqrt((T(1) - x) * (T(1) + x)), normalised_unloading_load(x, c)});
+    return curve;
 }
 
 // One plastically loaded contact unloading elastically: p0 = 3 Sigma_pq, a0 the contact radius
