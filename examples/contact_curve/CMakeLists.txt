@@ -52,7 +52,7 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # Integration tests (label `example`): run the program in fresh scratch folders of the build tree,
-# then check its output against model.md with tests/examples/check_contact_curve.py.
+# then check its output against docs/theory.md with tests/examples/check_contact_curve.py.
 set(_contact_curve_test_dir "${CMAKE_CURRENT_SOURCE_DIR}/../../tests/examples")
 if((POWDEM_BUILD_TESTS OR BUILD_TESTING) AND EXISTS "${_contact_curve_test_dir}/check_contact_curve.py")
   set(_checker "${_contact_curve_test_dir}/check_contact_curve.py")

@@ -164,7 +164,7 @@ std::vector<double> sample_segment(double h_begin, double h_end, const Options& 
         const int n = std::max(o.points / 4, 1);
         for (int i = 1; i <= n && top > bottom; ++i) extra.push_back(std::lerp(bottom, top, double(i) / n));
     }
-    return harness::segment_overlaps<double>(h_begin, h_end, o.points, extra, 1e-12 * h_unit);
+    return harness::segment_overlaps<double>(h_begin, h_end, o.points, extra, 1e-12 * h_unit);  // 1e-12 h0 apart: one point
 }
 
 struct Driven {

@@ -3,7 +3,8 @@
 // along a driven path (zero load at the reported Eq. 20 overlap, the snap at the reported overlap
 // at the reported pull-off load, the re-touch at the reported overlap), and its constants against
 // the law's history. On the paper's Fig. 3 pair (c = 4.7e-4) and with w = 50 J/m^2 (c = 0.047),
-// for the three adhesion models, in float and double.
+// for the three adhesion models, in float and double. And normalised_unloading_curve, the paper's
+// Fig. 2 (Eq. 12 against Eq. 10), against a long-double restatement of Eq. 12.
 
 #include <catch2/catch.hpp>
 
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,9 +21,11 @@
 #include "powdem/contact/elastic_plastic_adhesive.hpp"
 #include "powdem/contact/law_test_harness.hpp"
 #include "powdem/contact/material.hpp"
+#include "powdem/contact/mesarovic_johnson.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/core/error.hpp"
+#include "segment_reference.hpp"
 
 namespace {
 
@@ -260,4 +264,58 @@ TEST_CASE("to_string(AdhesionModel) names the enumerator", "[contact][elastic_pl
     REQUIRE(powdem::to_string(AdhesionModel::none) == "none");
     REQUIRE(powdem::to_string(AdhesionModel::paper) == "paper");
     REQUIRE(powdem::to_string(AdhesionModel::displacement_consistent) == "displacement_consistent");
+}
+
+TEMPLATE_TEST_CASE("normalised_unloading_curve: Eq. 12 against Eq. 10 from x = 1 down to the snap",
+                   "[contact][mesarovic_johnson][unloading_branch]", float, double) {
+    using T = TestType;
+    using LD = long double;
+    constexpr int points = 200;
+    for (const T c : {T(0), T(0.01), T(0.1), T(0.6)}) {
+        const auto curve = powdem::normalised_unloading_curve(c, points);
+        INFO("c = " << c << ", " << curve.size() << " points");
+        REQUIRE(curve.front().radius_ratio == T(1));
+        LD worst = 0;
+        for (std::size_t i = 0; i < curve.size(); ++i) {
+            const auto& p = curve[i];
+            if (i > 0) REQUIRE(p.radius_ratio < curve[i - 1].radius_ratio);  // falling, no repeats
+            // Eq. 12 in long double from the independent segment series; the float/double terms are
+            // O(1) (segment <= pi/2, adhesion term <= 4 sqrt(c)), so a few eps absolute.
+            const LD x = p.radius_ratio;
+            const LD eq12 = 2 / std::numbers::pi_v<LD> * powdem_test::segment_reference(x) -
+                            4 * std::sqrt((1 - 2 / std::numbers::pi_v<LD>) * LD(c) / std::numbers::pi_v<LD>) * x * std::sqrt(x);
+            worst = std::max(worst, std::abs(LD(p.load_ratio) - eq12));
+            REQUIRE(std::abs(LD(p.recovered_ratio) - std::sqrt((1 - x) * (1 + x))) <= 4 * eps<T>);
+        }
+        INFO("max |N/N0 - Eq. 12| = " << double(worst));
+        REQUIRE(worst <= 16 * eps<T>);
+        if (c == T(0)) {
+            // Cohesionless: points + 1 uniform in x from 1 to 0, never tensile.
+            REQUIRE(curve.size() == std::size_t(points + 1));
+            REQUIRE(curve.back().radius_ratio == T(0));
+            REQUIRE(curve.back().load_ratio == T(0));
+            continue;
+        }
+        // The last point is the snap, where the tensile load is largest (Eq. 13 is dN/da = 0).
+        const T x_snap = powdem::snap_radius_ratio(c);
+        REQUIRE(curve.back().radius_ratio == x_snap);
+        const auto lowest = std::min_element(curve.begin(), curve.end(),
+                                             [](const auto& a, const auto& b) { return a.load_ratio < b.load_ratio; });
+        // Within a step of the snap the load differs from its minimum by N'' dx^2 / 2 (N'' < 2 N0 here).
+        const T dx = (T(1) - x_snap) / T(points);
+        REQUIRE(curve.back().load_ratio <= lowest->load_ratio + dx * dx);
+        const auto tensile = std::count_if(curve.begin(), curve.end(), [](const auto& p) { return p.load_ratio < T(0); });
+        INFO(tensile << " tensile points");
+        if (const auto x0 = powdem::zero_load_radius_ratio(c)) {
+            // points + 1 more over the tensile part (from 1.05 x0 to the snap): all but those above x0 tensile.
+            REQUIRE(double(tensile) >= points * double((*x0 - x_snap) / (T(1.05) * *x0 - x_snap)) - 1);
+        } else {
+            // c > 0.540: tensile already at x = 1 (Eq. 20 has no root); both sets span [x_snap, 1].
+            REQUIRE(curve.front().load_ratio < T(0));
+            REQUIRE(curve.size() == std::size_t(points + 1));
+            REQUIRE(tensile == points + 1);
+        }
+    }
+    REQUIRE_THROWS_AS(powdem::normalised_unloading_curve(T(-0.1), points), powdem::invalid_parameter);
+    REQUIRE_THROWS_AS(powdem::normalised_unloading_curve(T(0.1), 0), powdem::invalid_parameter);
 }

@@ -2,8 +2,8 @@
 """Integration checks of the contact_curve example (examples/contact_curve), registered with CTest
 by examples/contact_curve/CMakeLists.txt under the label `example`.
 
-The reference numbers are computed here from model.md alone (Eq. 1-6, 9-13, 20), in plain Python,
-independently of powdem's C++ code: the paper's Fig. 3 contact (model.md section 8) is
+The reference numbers are computed here from docs/theory.md alone (Eq. 1-6, 9-13, 20), in plain Python,
+independently of powdem's C++ code: the paper's Fig. 3 contact (docs/theory.md section 8) is
 E = 120 GPa, nu = 0.34, Sigma = 400 MPa, R = 150 um for both spheres, w = 0.5 J/m^2, h0/R = 0.15.
 
   check_contact_curve.py default  --dir D                   (D holds the output of a run without arguments)
@@ -22,7 +22,7 @@ import subprocess
 import sys
 
 # ------------------------------------------------------------------------------------------------
-# The model, from model.md (not from powdem).
+# The model, from docs/theory.md (not from powdem).
 
 E, NU, SIGMA, RADIUS, W, H0_OVER_R, C2 = 120e9, 0.34, 400e6, 150e-6, 0.5, 0.15, 1.43
 PI = math.pi

@@ -1,12 +1,12 @@
 #pragma once
-// The history-carrying normal law of one soft contact (model.md sections 2-3): Hertz loading,
+// The history-carrying normal law of one soft contact (docs/theory.md sections 2-3): Hertz loading,
 // plastic similarity loading with h0 tracking the maximum, Mesarovic-Johnson elastic unloading with
 // adhesion, partial reloading along the same elastic curve, snap, separation, re-contact and
 // plastic reloading past h0. Hard-hard pairs (Sigma_pq = +inf) stay on Hertz.
 //
 // Force jumps, all documented and all at fixed h (none creates work over a cycle):
 //   - onset of unloading (paper model): N drops by the adhesion term 2 sqrt(2 pi w E) a0^(3/2),
-//     since loading neglects adhesion (model.md section 3); a partial reload that passes h0 again
+//     since loading neglects adhesion (docs/theory.md section 3); a partial reload that passes h0 again
 //     steps back up by the same amount onto the plastic line;
 //   - snap (Eq. 13): from the pull-off load to 0;
 //   - re-touch (paper model): from 0 to N_u(x_snap) without adhesion (see after_detachment).
@@ -14,6 +14,8 @@
 // fold where dh/da = 0, so just before failure |dN/dh| exceeds the published stiffness 2 E a0
 // (within ~N'(x_fail)^2 / (2 |h_u''| (2 E a0)^2) of the fold: 2e-11 m for the Fig. 3 contact).
 // The critical time step is not at risk there: the contact detaches at the fold.
+// unloading_branch() reports every landmark of a contact's unloading branch (UnloadingBranch) at
+// the value evaluate() uses, for users who validate the law or plot it.
 
 #include <algorithm>
 #include <cmath>
@@ -345,7 +347,7 @@ private:
     NormalResponse<T> after_detachment(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
         if (h >= history.max_indentation) return plastic(h, pair, history);
         if (h <= history.touch_indentation) return detach(history);
-        // Re-contact (not specified by the paper; our choice, model.md section 3): the re-formed
+        // Re-contact (not specified by the paper; our choice, docs/theory.md section 3): the re-formed
         // contact follows the elastic unloading curve of the same h0 without adhesion, reversibly,
         // until h exceeds h0 and it turns plastic again. In the paper's law the force steps from 0 to
         // N_u(x_snap) without adhesion at re-touch; the law stays conservative (a function of h).

@@ -1,6 +1,6 @@
 #pragma once
 // Mesarovic-Johnson elastic unloading of a plastically flattened contact, with adhesion
-// (model.md section 3, Eq. 6 and 9-13, and Eq. 20).
+// (docs/theory.md section 3, Eq. 6 and 9-13, and Eq. 20).
 //
 // x = a / a0 is the current contact radius over the radius at the end of loading. The functions
 // of x and c alone are free functions; ElasticUnloading carries the dimensions of one contact.
@@ -82,7 +82,7 @@ template <Real T>
     return -T(3) / detail::pi_v<T> * (detail::pi_v<T> - T(2)) * c;
 }
 
-// Displacement-consistent variant (model.md section 3 (i)): with the adhesive punch displacement
+// Displacement-consistent variant (docs/theory.md section 3 (i)): with the adhesive punch displacement
 // added to Eq. 10, a displacement-controlled contact fails where dh/da = 0,
 // x^3 / (1 - x^2) = (pi - 2) c / 4.
 template <Real T>
