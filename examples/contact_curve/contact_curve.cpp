@@ -256,7 +256,7 @@ void print_branch_summary(const Branch& b, const Pair& pair, const std::vector<R
     std::printf("  c (Eq. 6)         = %.6g   regime: %s%s\n", c, regime.c_str(), none ? "   [not used: --law none]" : "");
     if (!none && powdem::outside_model(powdem::classify_adhesion(c))) {
         std::fprintf(stderr,
-                     "\n*** WARNING: c = %.4g is OUTSIDE the model's range (c <= 0.1, model.md section 3): %s.\n"
+                     "\n*** WARNING: c = %.4g is OUTSIDE the model's range (c <= 0.1, docs/theory.md section 3): %s.\n"
                      "*** The Mesarovic-Johnson elastic unloading does not describe this contact: the curve\n"
                      "*** written is the formula's, not the physics'.\n\n",
                      c, regime.c_str());
@@ -349,7 +349,7 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
     const double a0_ref = loading.loading_contact_radius(h_unit, pair);
     const AdhesionModel law = laws.at(o.law);
 
-    if (paper_contact) std::printf("contact_curve: the paper's Fig. 3 contact (model.md section 8), loaded to h0 and unloaded to separation\n");
+    if (paper_contact) std::printf("contact_curve: the paper's Fig. 3 contact (docs/theory.md section 8), loaded to h0 and unloaded to separation\n");
     std::printf("pair (Eq. 1-3): R1 = %.6g m, R2 = %.6g m, r_pq = %.6g m, E_pq = %.6g Pa, Sigma_pq = %.6g Pa,"
                 " p0 = 3 Sigma_pq = %.6g Pa, w = %.6g J/m^2, c2 = %.6g\n",
                 o.radius_1, o.radius_2, pair.effective_radius, pair.effective_modulus, pair.yield_stress,
@@ -397,7 +397,7 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
 
 int main(int argc, char** argv) {
     Options o;
-    CLI::App app{"One powdem contact driven through a path of overlaps (model.md sections 2-3). With no arguments:\n"
+    CLI::App app{"One powdem contact driven through a path of overlaps (docs/theory.md sections 2-3). With no arguments:\n"
                  "the paper's Fig. 3 contact, loaded to h0 = 0.15 R and unloaded until the surfaces separate.",
                  "contact_curve"};
     app.get_formatter()->column_width(36);
