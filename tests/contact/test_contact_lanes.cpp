@@ -1,10 +1,12 @@
-// The lane kernels (contact_lanes.hpp) against the laws they vectorise: Hertz::evaluate_lanes and
-// CoulombFriction::evaluate_lanes give, lane by lane, what evaluate() gives contact by contact,
+// The lane kernels (lanes/lane_kernel.hpp) against the laws they vectorise: lane_kernel<Hertz> and
+// lane_kernel<CoulombFriction> give, lane by lane, what evaluate() gives contact by contact,
 // over sequences of steps that visit every branch (apart, touching, sticking, sliding, tensile
 // load under both TensileSliding rules, a turning normal, a = 0, out of contact resets); and
 // ContactModel::evaluate_lanes with a normal law that has no lane kernel (the elastic-plastic
 // adhesive law) evaluates it lane by lane and matches the per-contact model through loading,
-// adhesive unloading and detachment. Lanes beyond `size` are neither read nor written.
+// adhesive unloading and detachment. Lanes beyond `size` are neither read nor written. And a law
+// of the user's, outside the library, gets its own kernel by specialising lane_kernel in this
+// file; ContactModel uses it and gives its evaluate() to the bit.
 
 #include <catch2/catch.hpp>
 
@@ -14,6 +16,10 @@
 #include <vector>
 
 #include "powdem/contact/lanes/contact_lanes.hpp"
+#include "powdem/contact/lanes/lane_kernel.hpp"
+#include "powdem/contact/lanes/lane_math.hpp"
+#include "plastic_set_spring.hpp"
+// The user's kernel must be seen before ContactModel<PlasticSetSpring, ...> is named (below).
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/coulomb_friction.hpp"
 #include "powdem/contact/elastic_plastic_adhesive.hpp"
@@ -28,11 +34,16 @@ namespace {
 using Lanes = ContactLanes<double>;
 constexpr int width = Lanes::width;
 
-// The lane loops do the operations of evaluate() in the same order. Where the build contracts a
-// product and a sum into one fused multiply-add (-march with FMA), the two forms may round once
-// differently per operation (1.1e-16 relative); over the 40 steps below that stays under 1e-12 of
-// the force and spring scales. Without FMA contraction they are equal to the bit.
-constexpr double tolerance = 1e-12;
+// A pair(k) or history(k) a kernel must not call (Hertz keeps no history and reads only columns).
+struct NotCalled {
+    bool* called;
+    template <class... A>
+    NoHistory& operator()(A...) const {
+        *called = true;
+        static NoHistory none;
+        return none;
+    }
+};
 
 PairProperties<double> pair_of(std::mt19937_64& rng) {
     std::uniform_real_distribution<double> radius(0.5e-4, 2e-4);
@@ -57,6 +68,40 @@ Vector3<double> unit(std::mt19937_64& rng) {
 
 }  // namespace
 
+// The user's lane kernel for their own law, outside the library: a specialisation of powdem's
+// trait in the user's code. Its per-lane inputs beyond the standard columns are the deepest overlap
+// (history(k), written back) and whether the pair can yield (pair(k)), gathered into columns of its
+// own; each lane runs the law's own force(), so lanes and evaluate() agree to the bit.
+namespace user_law {
+inline int kernel_calls = 0;  // how often ContactModel ran the kernel (the test checks it did)
+}  // namespace user_law
+
+template <>
+struct powdem::lane_kernel<user_law::PlasticSetSpring<double>> {
+    using Law = user_law::PlasticSetSpring<double>;
+    template <class HistoryOf, class PairOf>
+    static void evaluate(const Law& law, ContactLanes<double>& c, HistoryOf&& history, PairOf&& pair) noexcept {
+        ++user_law::kernel_calls;
+        constexpr int w = ContactLanes<double>::width;
+        LaneColumn<double> deepest{}, unloading, radius2;
+        unloading.fill(law.loading_stiffness);  // lanes beyond size: a separated pair, any stiffness
+        for (int k = 0; k < c.size; ++k) {
+            deepest[k] = history(k).max_overlap;
+            unloading[k] = law.unloading_for(pair(k).is_elastic());
+        }
+        for (int k = 0; k < w; ++k) {
+            const double n = law.force(c.overlap[k], deepest[k], unloading[k]);
+            const bool touching = n > 0.0;
+            c.normal_force[k] = lane_select(touching, n, 0.0);
+            c.touching[k] = lane_select(touching, 1.0, 0.0);
+            radius2[k] = lane_select(touching, c.effective_radius[k] * c.overlap[k], 0.0);
+        }
+        sqrt_lanes<double>(radius2);
+        c.contact_radius = radius2;
+        for (int k = 0; k < c.size; ++k) history(k).max_overlap = deepest[k];
+    }
+};
+
 TEST_CASE("Hertz lanes give evaluate() of every lane to the bit", "[contact][lanes]") {
     std::mt19937_64 rng(3);
     Lanes c;
@@ -71,7 +116,10 @@ TEST_CASE("Hertz lanes give evaluate() of every lane to the bit", "[contact][lan
     }
     c.overlap[17] = std::numeric_limits<double>::quiet_NaN();
     const Hertz<double> law;
-    law.evaluate_lanes(c);
+    STATIC_REQUIRE(LaneKernel<Hertz<double>>);
+    bool called = false;
+    lane_kernel<Hertz<double>>::evaluate(law, c, NotCalled{&called}, NotCalled{&called});
+    REQUIRE_FALSE(called);
     for (int k = 0; k < width; ++k) {
         NoHistory none;
         const NormalResponse<double> r = law.evaluate(c.overlap[k], pairs[k], none);
@@ -122,10 +170,13 @@ TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension an
                 c.touching[k] = touching ? 1.0 : 0.0;
             }
             bool out_of_range = false;
-            law.evaluate_lanes(c, [&](int k) -> TangentialSpring<double>& {
-                if (k >= size) out_of_range = true;
-                return lane_springs[static_cast<std::size_t>(k < size ? k : 0)];
-            });
+            lane_kernel<CoulombFriction<double>>::evaluate(
+                law, c,
+                [&](int k) -> TangentialSpring<double>& {
+                    if (k >= size) out_of_range = true;
+                    return lane_springs[static_cast<std::size_t>(k < size ? k : 0)];
+                },
+                [&](int) { return pair; });
             REQUIRE_FALSE(out_of_range);
             for (int k = 0; k < size; ++k) {
                 const Vector3<double> expected = law.evaluate(normals[k], increment[k], normal[k], pair, scalar_springs[k]);
@@ -155,15 +206,17 @@ TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension an
         REQUIRE(sticking > 100);
         REQUIRE(resets > 40);
         REQUIRE(tensile > 100);
-        CHECK(worst_force < tolerance);
-        CHECK(worst_spring < tolerance);
+        // One arithmetic for both (detail/coulomb_step.hpp), and the project builds without FMA
+        // contraction (-ffp-contract=off with POWDEM_ARCH): equal to the bit.
+        CHECK(worst_force == 0.0);
+        CHECK(worst_spring == 0.0);
     }
 }
 
 TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as evaluate() does", "[contact][lanes]") {
     using Model = ContactModel<ElasticPlasticAdhesive<double>, CoulombFriction<double>>;
     STATIC_REQUIRE(Model::has_lane_kernel);
-    STATIC_REQUIRE_FALSE(LaneNormalLaw<ElasticPlasticAdhesive<double>>);
+    STATIC_REQUIRE_FALSE(LaneKernel<ElasticPlasticAdhesive<double>>);
     const Model model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3});
     std::mt19937_64 rng(9);
     const int size = width;
@@ -217,7 +270,7 @@ TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as e
     REQUIRE(plastic > 400);
     REQUIRE(unloading > 400);
     REQUIRE(detached > 50);
-    CHECK(worst < tolerance);
+    CHECK(worst == 0.0);  // Coulomb's kernel and evaluate() share their arithmetic (see above)
 }
 
 TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", "[contact][lanes]") {
@@ -231,4 +284,89 @@ TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", 
     for (int k = 0; k < width; ++k) roots[k] = k * 0.37;
     sqrt_lanes<double>(roots);
     for (int k = 0; k < width; ++k) CHECK(roots[k] == std::sqrt(k * 0.37));  // correctly rounded, as std::sqrt
+}
+
+TEST_CASE("A user's law gets its own lane kernel by specialising lane_kernel; ContactModel uses it", "[contact][lanes]") {
+    using Law = user_law::PlasticSetSpring<double>;
+    using Model = ContactModel<Law, CoulombFriction<double>>;
+    STATIC_REQUIRE(LaneKernel<Law>);
+    STATIC_REQUIRE(Model::has_lane_kernel);
+    const Law law{2e5, 8e5};
+    const Model model(law, CoulombFriction<double>{0.3});
+    std::mt19937_64 rng(11);
+    const int size = width - 3;  // part-filled: lanes beyond size have no history or pair
+    std::vector<PairProperties<double>> pairs;
+    for (int k = 0; k < size; ++k) {
+        PairProperties<double> p = pair_of(rng);
+        if (k % 5 == 0) p.yield_stress = std::numeric_limits<double>::infinity();  // hard-hard: no plastic set
+        pairs.push_back(p);
+    }
+    std::vector<Model::history_type> lane_histories(size), scalar_histories(size);
+    std::vector<Vector3<double>> normals(size);
+    for (int k = 0; k < size; ++k) normals[k] = unit(rng);
+    std::size_t loading = 0, unloading = 0, open_with_set = 0, never = 0;
+    const int calls_before = user_law::kernel_calls;
+    constexpr int steps = 50;
+    for (int step = 0; step < steps; ++step) {
+        Lanes c;
+        c.size = size;
+        std::vector<double> overlap(size);
+        std::vector<Vector3<double>> increment(size);
+        for (int k = 0; k < size; ++k) {
+            // Up to each pair's own peak in 20 steps, then back to a gap: load, unload, open on the set.
+            const double peak = 1e-6 * (1.0 + k % 7);
+            const double t = step < 20 ? step / 20.0 : 1.0 - 1.5 * (step - 20) / 30.0;
+            overlap[k] = peak * t - (k % 9 == 4 ? 1e-5 : 0.0);  // some pairs never touch
+            increment[k] = 1e-9 * unit(rng);
+            c.overlap[k] = overlap[k];
+            set_kinematics(c, k, normals[k], increment[k]);
+            c.effective_radius[k] = pairs[k].effective_radius;
+            c.effective_modulus[k] = pairs[k].effective_modulus;
+        }
+        for (int k = size; k < width; ++k) {  // as the engine fills unused lanes: a pair far apart
+            c.overlap[k] = -1.0;
+            set_kinematics(c, k, Vector3<double>::UnitX(), Vector3<double>::Zero());
+            c.effective_radius[k] = c.effective_modulus[k] = 1.0;
+        }
+        bool out_of_range = false;
+        model.evaluate_lanes(
+            c,
+            [&](int k) -> Model::history_type& {
+                if (k >= size) out_of_range = true;
+                return lane_histories[static_cast<std::size_t>(k < size ? k : 0)];
+            },
+            [&](int k) {
+                if (k >= size) out_of_range = true;
+                return pairs[static_cast<std::size_t>(k < size ? k : 0)];
+            });
+        REQUIRE_FALSE(out_of_range);
+        for (int k = 0; k < size; ++k) {
+            const ContactKinematics<double> kin{overlap[k], normals[k], increment[k]};
+            const double before = scalar_histories[k].normal.max_overlap;
+            const ContactForce<double> f = model.evaluate(kin, pairs[k], scalar_histories[k]);
+            INFO("step " << step << ", lane " << k << ", h = " << overlap[k]);
+            // The kernel runs the law's own force() per lane: equal to the bit, history included.
+            REQUIRE(c.normal_force[k] == f.normal.force);
+            REQUIRE(c.contact_radius[k] == f.normal.contact_radius);
+            REQUIRE((c.touching[k] > 0) == in_contact(f.normal.state));
+            REQUIRE(lane_histories[k].normal.max_overlap == scalar_histories[k].normal.max_overlap);
+            REQUIRE(c.tangential_x[k] == f.tangential[0]);
+            REQUIRE(c.tangential_y[k] == f.tangential[1]);
+            REQUIRE(c.tangential_z[k] == f.tangential[2]);
+            if (in_contact(f.normal.state)) (overlap[k] >= before ? loading : unloading) += 1;
+            else (before > 0.0 ? open_with_set : never) += 1;
+        }
+        for (int k = size; k < width; ++k) {
+            INFO("unused lane " << k);
+            REQUIRE(c.normal_force[k] == 0.0);
+            REQUIRE(c.touching[k] == 0.0);
+        }
+    }
+    INFO("loading " << loading << ", unloading " << unloading << ", open on the set " << open_with_set << ", never touched "
+                    << never);
+    REQUIRE(user_law::kernel_calls - calls_before == steps);  // the kernel, not the lane-by-lane fallback
+    REQUIRE(loading > 500);
+    REQUIRE(unloading > 200);
+    REQUIRE(open_with_set > 200);
+    REQUIRE(never > 100);
 }

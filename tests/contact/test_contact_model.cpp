@@ -51,6 +51,8 @@ struct LinearCohesiveSpring {
     using scalar_type = T;
     struct history_type {
         T deepest{};
+        static constexpr bool swap_symmetric = true;  // a scalar: nothing to reverse on re-numbering
+        [[nodiscard]] bool active() const noexcept { return deepest > T(0); }
     };
     T stiffness_value;  // k, N/m
     T cohesion;         // f, N

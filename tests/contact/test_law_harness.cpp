@@ -74,6 +74,8 @@ struct BilinearSpring {
     using scalar_type = T;
     struct history_type {
         T previous{};
+        static constexpr bool swap_symmetric = true;  // a scalar: nothing to reverse on re-numbering
+        [[nodiscard]] bool active() const noexcept { return previous != T(0); }
     };
     T k_load;
     T k_unload;

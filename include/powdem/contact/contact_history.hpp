@@ -4,7 +4,8 @@
 /// something a reset would lose (history_is_active), whether it can follow a re-numbering of the
 /// particles (swap_roles / swap_symmetric), and the one gate that decides whether a listed pair
 /// is handed to its law at all (pair_needs_evaluation). The contact store, the contact model and
-/// the engine all use these; docs/concepts/contact_history.md states the requirements.
+/// the engine all use these. The ContactHistory concept states them together;
+/// docs/concepts/contact_history.md gives them in full.
 
 #include <concepts>
 #include <type_traits>
@@ -68,5 +69,43 @@ template <Real T, class History>
 [[nodiscard]] constexpr bool pair_needs_evaluation(T overlap, T interaction_range, const History& history) noexcept {
     return !(overlap < -interaction_range) || history_is_active(history);
 }
+
+namespace detail {
+/// H can say whether it is active: it is empty, has `bool active() const`, or compares with H{}.
+template <class H>
+concept history_reports_activity = std::is_empty_v<H> || history_with_active<H> || std::equality_comparable<H>;
+}  // namespace detail
+
+/// A per-contact memory the engine can store, reset and re-number:
+///   - trivially copyable (flat contact stores, binary checkpoints, no destructor to run);
+///   - default-initializable, the default state being that of a pair that has never touched;
+///   - it says whether it holds anything a silent reset would lose: `bool active() const`, or
+///     operator== (active = differs from H{}), or it is empty (history_is_active);
+///   - it follows an exchange of its pair's particles: `swap_roles()` (reverses what it stores
+///     oriented from the first particle to the second), `static constexpr bool swap_symmetric =
+///     true` (it stores nothing oriented), or it is empty (history_is_reorderable).
+template <class H>
+concept ContactHistory = std::is_trivially_copyable_v<H> && std::default_initializable<H> &&
+                         detail::history_reports_activity<H> && history_is_reorderable<H>;
+
+namespace detail {
+
+/// Asserts each requirement of ContactHistory with its own message; true when H is one. The
+/// checks of NormalLaw and TangentialLaw (concepts.hpp) run it on their law's history_type.
+template <class H>
+constexpr bool check_contact_history() {
+    static_assert(std::is_trivially_copyable_v<H>,
+                  "ContactHistory: history_type must be trivially copyable (flat contact stores, checkpoints)");
+    static_assert(std::default_initializable<H>,
+                  "ContactHistory: history_type must be default-initializable (the state of an untouched pair)");
+    static_assert(history_reports_activity<H>,
+                  "ContactHistory: history_type needs `bool active() const` or operator== (may a store drop it?)");
+    static_assert(history_is_reorderable<H>,
+                  "ContactHistory: history_type needs `void swap_roles()` or `static constexpr bool swap_symmetric "
+                  "= true` (re-numbered particles)");
+    return ContactHistory<H>;
+}
+
+}  // namespace detail
 
 }  // namespace powdem

@@ -8,6 +8,9 @@
 #include "powdem/contact/concepts.hpp"
 #include "powdem/contact/contact_history.hpp"
 #include "powdem/contact/lanes/contact_lanes.hpp"
+#include "powdem/contact/lanes/coulomb_friction_lanes.hpp"
+#include "powdem/contact/lanes/hertz_lanes.hpp"
+#include "powdem/contact/lanes/lane_kernel.hpp"
 #include "powdem/contact/no_law.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
@@ -46,10 +49,6 @@ struct CombinedHistory {
     [[nodiscard]] bool active() const noexcept { return history_is_active(normal) || history_is_active(tangential); }
     // Exchanging which particle is first: each part that stores oriented data reverses it.
     void swap_roles() noexcept {
-        static_assert(history_is_reorderable<NormalHistory>,
-                      "a normal history with oriented data needs swap_roles() (or swap_symmetric = true)");
-        static_assert(history_is_reorderable<TangentialHistory>,
-                      "a tangential history with oriented data needs swap_roles() (or swap_symmetric = true)");
         swap_history_roles(normal);
         swap_history_roles(tangential);
     }
@@ -63,21 +62,32 @@ struct CombinedHistory<NormalHistory, TangentialHistory, true> {
 
 }  // namespace detail
 
-template <NormalLaw Normal, TangentialLaw Tangential = NoTangentialForce<typename Normal::scalar_type>>
-    requires std::same_as<typename Normal::scalar_type, typename Tangential::scalar_type>
+/// A normal law composed with a tangential law (NoTangentialForce: none), evaluated contact by
+/// contact (evaluate) or a block of contacts at once (evaluate_lanes) where the laws have lane
+/// kernels (lanes/lane_kernel.hpp). A law that misses a requirement of NormalLaw or TangentialLaw
+/// (concepts.hpp) fails here with one message per missing member.
+template <class Normal, class Tangential = NoTangentialForce<typename Normal::scalar_type>>
 class ContactModel {
+    static_assert(detail::check_normal_law<Normal>(), "ContactModel: Normal is not a NormalLaw (see the messages above)");
+    static_assert(detail::check_tangential_law<Tangential>(),
+                  "ContactModel: Tangential is not a TangentialLaw (see the messages above)");
+    static_assert(std::same_as<typename Normal::scalar_type, typename Tangential::scalar_type>,
+                  "ContactModel: the normal and tangential laws must have the same scalar_type");
+
 public:
-    using scalar_type = typename Normal::scalar_type;
-    using normal_law = Normal;
-    using tangential_law = Tangential;
+    using scalar_type = typename Normal::scalar_type;  ///< float, double or long double
+    using normal_law = Normal;                         ///< the normal law
+    using tangential_law = Tangential;                 ///< the tangential law
+    /// Both laws' histories side by side (an empty one takes no room); a ContactHistory.
     using history_type = detail::CombinedHistory<typename Normal::history_type, typename Tangential::history_type>;
+    /// False when the tangential law is NoTangentialForce: no tangential work or memory.
     static constexpr bool has_tangential = !std::is_same_v<Tangential, NoTangentialForce<scalar_type>>;
 
-    // The model evaluates lanes of contacts at once (contact_lanes.hpp), and the engine calls
-    // evaluate_lanes instead of evaluate per contact: when the tangential law has a lane kernel (or
-    // there is none). A normal law without one (the state machines of the elastic-plastic laws) is
-    // then evaluated lane by lane inside evaluate_lanes.
-    static constexpr bool has_lane_kernel = LaneScalar<scalar_type> && (!has_tangential || LaneTangentialLaw<Tangential>);
+    /// The model evaluates lanes of contacts at once (evaluate_lanes), which the engine then calls
+    /// instead of evaluate per contact: when the tangential law has a lane kernel (LaneKernel), or
+    /// there is none. A normal law without one (the state machines of the elastic-plastic laws) is
+    /// evaluated lane by lane inside evaluate_lanes.
+    static constexpr bool has_lane_kernel = LaneScalar<scalar_type> && (!has_tangential || LaneKernel<Tangential>);
 
     explicit ContactModel(Normal normal = Normal{}, Tangential tangential = Tangential{})
         : normal_(std::move(normal)), tangential_(std::move(tangential)) {}
@@ -101,8 +111,9 @@ public:
     template <class HistoryOf, class PairOf>
         requires has_lane_kernel
     void evaluate_lanes(ContactLanes<scalar_type>& c, HistoryOf&& history, PairOf&& pair) const noexcept {
-        if constexpr (LaneNormalLaw<Normal>) {
-            normal_.evaluate_lanes(c);
+        if constexpr (LaneKernel<Normal>) {
+            lane_kernel<Normal>::evaluate(
+                normal_, c, [&](int k) -> typename Normal::history_type& { return history(k).normal; }, pair);
         } else {
             c.normal_force.fill(scalar_type(0));
             c.contact_radius.fill(scalar_type(0));
@@ -119,7 +130,8 @@ public:
             }
         }
         if constexpr (has_tangential) {
-            tangential_.evaluate_lanes(c, [&](int k) -> typename Tangential::history_type& { return history(k).tangential; });
+            lane_kernel<Tangential>::evaluate(
+                tangential_, c, [&](int k) -> typename Tangential::history_type& { return history(k).tangential; }, pair);
         } else {
             c.tangential_x.fill(scalar_type(0));
             c.tangential_y.fill(scalar_type(0));

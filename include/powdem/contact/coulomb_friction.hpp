@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "powdem/contact/lanes/contact_lanes.hpp"
+#include "powdem/contact/detail/coulomb_step.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/core/error.hpp"
@@ -64,119 +64,35 @@ public:
 
     // The largest tangential force the contact can carry under normal load N.
     [[nodiscard]] T sliding_limit(T normal_force) const noexcept {
-        return mu_ * (tensile_ == TensileSliding::absolute_load ? std::abs(normal_force) : std::max(normal_force, T(0)));
+        return detail::coulomb::sliding_limit(mu_, tensile_ == TensileSliding::absolute_load, normal_force);
     }
 
     [[nodiscard]] T stiffness(const NormalResponse<T>& normal, const PairProperties<T>& pair) const noexcept {
-        return ratio_ * T(2) * pair.effective_modulus * normal.contact_radius;
+        return detail::coulomb::sticking_stiffness(ratio_, pair.effective_modulus, normal.contact_radius);
     }
 
-    // Tangential force on the first particle; n is the unit normal from the first to the second,
-    // increment the relative displacement of the first particle's contact point over the step.
+    /// Tangential force on the first particle (Eq. 14); n is the unit normal from the first to the
+    /// second, increment the relative displacement of the first particle's contact point over the
+    /// step. Advances the spring in history. The arithmetic is detail/coulomb_step.hpp's, which the
+    /// lane kernel (lanes/coulomb_friction_lanes.hpp) runs too: both give the same bits.
     [[nodiscard]] Vector3<T> evaluate(const Vector3<T>& n, const Vector3<T>& increment, const NormalResponse<T>& normal,
                                       const PairProperties<T>& pair, history_type& history) const noexcept {
-        Eigen::Map<Vector3<T>> xi = history.vector();
+        namespace step = detail::coulomb;
+        std::array<T, 3>& s = history.elongation;
         if (!in_contact(normal.state) || !(normal.contact_radius > T(0))) {
-            xi.setZero();
+            s = {};  // what step::slide gives a contact that is not held, without the arithmetic
             return Vector3<T>::Zero();
         }
-        // Squared lengths, and one square root per step while sticking: the force loop's cost
-        // is in its square roots and divisions.
-        const T length2 = xi.squaredNorm();
-        const T out_of_plane = n.dot(xi);
-        xi -= out_of_plane * n;  // rotate into the current plane, keeping the length
-        // The length is restored by sqrt(length2 / projected2) = 1 / sqrt(1 - d^2 / length2),
-        // d = n.xi. For d^2 <= eps/2 length2 that factor rounds to 1: skip it. A slowly turning
-        // contact (any quasi-static run) is always there.
-        if (out_of_plane * out_of_plane > T(0.5) * std::numeric_limits<T>::epsilon() * length2) {
-            const T projected2 = xi.squaredNorm();
-            if (projected2 > T(0)) xi *= std::sqrt(length2 / projected2);
-        }
-        xi += increment - n.dot(increment) * n;
-        const T k = stiffness(normal, pair);
-        Vector3<T> force = -k * xi;
-        const T limit = sliding_limit(normal.force);
-        const T magnitude2 = force.squaredNorm();
-        if (magnitude2 > limit * limit) {
-            force *= limit / std::sqrt(magnitude2);
-            xi = -force / k;
-        }
+        const T factor2 = step::rotate_into_plane(s[0], s[1], s[2], n[0], n[1], n[2]);
+        // sqrt(1) is 1: skipping it there (a slowly turning contact) changes no bit.
+        const T factor = factor2 == T(1) ? T(1) : std::sqrt(factor2);
+        const T k_t = step::sticking_stiffness(ratio_, pair.effective_modulus, normal.contact_radius);
+        const T limit = step::sliding_limit(mu_, tensile_ == TensileSliding::absolute_load, normal.force);
+        Vector3<T> force;
+        const T magnitude2 = step::load_spring(s[0], s[1], s[2], factor, n[0], n[1], n[2], increment[0], increment[1],
+                                               increment[2], k_t, force[0], force[1], force[2]);
+        step::slide(s[0], s[1], s[2], force[0], force[1], force[2], magnitude2, std::sqrt(magnitude2), limit, k_t, true);
         return force;
-    }
-
-    // evaluate() for every lane at once (contact_lanes.hpp), the branches taken as selects: the
-    // same operations per lane, so the same forces and springs to rounding. history(k) is lane k's
-    // spring; lanes at and beyond c.size are neither read nor written.
-    template <class SpringOf>
-    void evaluate_lanes(ContactLanes<T>& c, SpringOf&& history) const noexcept {
-        using Column = typename ContactLanes<T>::Column;
-        constexpr int w = ContactLanes<T>::width;
-        constexpr T round_off = T(0.5) * std::numeric_limits<T>::epsilon();
-        const bool absolute = tensile_ == TensileSliding::absolute_load;
-        Column sx{}, sy{}, sz{};
-        for (int k = 0; k < c.size; ++k) {
-            const auto& e = history(k).elongation;
-            sx[k] = e[0];
-            sy[k] = e[1];
-            sz[k] = e[2];
-        }
-        // Rotate into the current plane (see evaluate): the length-restoring factor where needed.
-        Column factor;
-        for (int k = 0; k < w; ++k) {
-            const T length2 = sx[k] * sx[k] + sy[k] * sy[k] + sz[k] * sz[k];
-            const T out_of_plane = c.normal_x[k] * sx[k] + c.normal_y[k] * sy[k] + c.normal_z[k] * sz[k];
-            sx[k] -= out_of_plane * c.normal_x[k];
-            sy[k] -= out_of_plane * c.normal_y[k];
-            sz[k] -= out_of_plane * c.normal_z[k];
-            const T projected2 = sx[k] * sx[k] + sy[k] * sy[k] + sz[k] * sz[k];
-            const bool restore = (out_of_plane * out_of_plane > round_off * length2) & (projected2 > T(0));
-            const T restored2 = length2 / projected2;  // NaN for 0/0: not selected
-            factor[k] = lane_select(restore, restored2, T(1));
-        }
-        sqrt_lanes<T>(factor);
-        Column magnitude2, k_t, fx, fy, fz, limit;
-        for (int k = 0; k < w; ++k) {
-            sx[k] *= factor[k];
-            sy[k] *= factor[k];
-            sz[k] *= factor[k];
-            const T along = c.normal_x[k] * c.increment_x[k] + c.normal_y[k] * c.increment_y[k] + c.normal_z[k] * c.increment_z[k];
-            sx[k] += c.increment_x[k] - along * c.normal_x[k];
-            sy[k] += c.increment_y[k] - along * c.normal_y[k];
-            sz[k] += c.increment_z[k] - along * c.normal_z[k];
-            k_t[k] = ratio_ * T(2) * c.effective_modulus[k] * c.contact_radius[k];
-            fx[k] = -k_t[k] * sx[k];
-            fy[k] = -k_t[k] * sy[k];
-            fz[k] = -k_t[k] * sz[k];
-            const T n = c.normal_force[k];
-            const T magnitude = lane_select(n < T(0), -n, n), compressive = lane_select(n > T(0), n, T(0));
-            limit[k] = mu_ * lane_select(absolute, magnitude, compressive);
-            magnitude2[k] = fx[k] * fx[k] + fy[k] * fy[k] + fz[k] * fz[k];
-        }
-        Column root = magnitude2;
-        sqrt_lanes<T>(root);
-        for (int k = 0; k < w; ++k) {
-            const bool sliding = magnitude2[k] > limit[k] * limit[k];
-            const T shrink = limit[k] / root[k];
-            const T scale = lane_select(sliding, shrink, T(1));
-            fx[k] *= scale;
-            fy[k] *= scale;
-            fz[k] *= scale;
-            const T slid_x = -fx[k] / k_t[k], slid_y = -fy[k] / k_t[k], slid_z = -fz[k] / k_t[k];
-            // Out of touch (or a = 0): no force, and the spring is reset.
-            const bool held = (c.touching[k] > T(0)) & (c.contact_radius[k] > T(0));
-            sx[k] = lane_select(held, lane_select(sliding, slid_x, sx[k]), T(0));
-            sy[k] = lane_select(held, lane_select(sliding, slid_y, sy[k]), T(0));
-            sz[k] = lane_select(held, lane_select(sliding, slid_z, sz[k]), T(0));
-            c.tangential_x[k] = lane_select(held, fx[k], T(0));
-            c.tangential_y[k] = lane_select(held, fy[k], T(0));
-            c.tangential_z[k] = lane_select(held, fz[k], T(0));
-        }
-        for (int k = 0; k < c.size; ++k) {
-            auto& e = history(k).elongation;
-            e[0] = sx[k];
-            e[1] = sy[k];
-            e[2] = sz[k];
-        }
     }
 
 private:

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/core/types.hpp"
@@ -35,21 +34,6 @@ public:
         if (h <= T(0)) return {T(0), T(0), NormalState::separated};
         const T a = std::sqrt(pair.effective_radius * h);
         return {force_from_radius(h, a, pair), a, NormalState::elastic};
-    }
-
-    // evaluate() for every lane at once (contact_lanes.hpp): the same operations, lane by lane.
-    void evaluate_lanes(ContactLanes<T>& c) const noexcept {
-        constexpr int w = ContactLanes<T>::width;
-        for (int k = 0; k < w; ++k) c.contact_radius[k] = c.effective_radius[k] * c.overlap[k];
-        sqrt_lanes<T>(c.contact_radius);  // NaN where apart, replaced below
-        for (int k = 0; k < w; ++k) {
-            const bool apart = c.overlap[k] <= T(0);  // a NaN overlap is not apart: its force stays NaN
-            const T a = c.contact_radius[k];
-            const T n = T(4) / T(3) * c.effective_modulus[k] * a * c.overlap[k];
-            c.contact_radius[k] = lane_select(apart, T(0), a);
-            c.normal_force[k] = lane_select(apart, T(0), n);
-            c.touching[k] = lane_select(apart, T(0), T(1));
-        }
     }
 
     // dN/dh = 2 E_pq a

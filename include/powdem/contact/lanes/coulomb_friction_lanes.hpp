@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// The lane kernel of CoulombFriction (lane_kernel.hpp): Eq. 14 for every lane at once, the stages
+/// of detail/coulomb_step.hpp run over all lanes with one SIMD square root pass between them. The
+/// same arithmetic as CoulombFriction::evaluate, so the same forces and springs to the bit.
+
+#include "powdem/contact/coulomb_friction.hpp"
+#include "powdem/contact/detail/coulomb_step.hpp"
+#include "powdem/contact/lanes/contact_lanes.hpp"
+#include "powdem/contact/lanes/lane_kernel.hpp"
+#include "powdem/contact/lanes/lane_math.hpp"
+
+namespace powdem {
+
+/// CoulombFriction in lanes. Its per-lane input beyond the standard columns is the spring,
+/// history(k).elongation, gathered into three columns and written back; pair(k) is not needed
+/// (E_pq is a standard column).
+template <LaneScalar T>
+struct lane_kernel<CoulombFriction<T>> {
+    /// Fills tangential_x/y/z of every lane from the normal columns, advancing the springs of
+    /// lanes k < c.size (lanes beyond are neither read nor written).
+    template <class HistoryOf, class PairOf>
+    static void evaluate(const CoulombFriction<T>& law, ContactLanes<T>& c, HistoryOf&& history, PairOf&&) noexcept {
+        namespace step = detail::coulomb;
+        using Column = typename ContactLanes<T>::Column;
+        constexpr int w = ContactLanes<T>::width;
+        const bool absolute = law.tensile_sliding() == TensileSliding::absolute_load;
+        const T mu = law.friction_coefficient(), ratio = law.stiffness_ratio();
+        Column sx{}, sy{}, sz{};
+        for (int k = 0; k < c.size; ++k) {
+            const auto& e = history(k).elongation;
+            sx[k] = e[0];
+            sy[k] = e[1];
+            sz[k] = e[2];
+        }
+        Column factor;
+        for (int k = 0; k < w; ++k)
+            factor[k] = step::rotate_into_plane(sx[k], sy[k], sz[k], c.normal_x[k], c.normal_y[k], c.normal_z[k]);
+        sqrt_lanes<T>(factor);
+        Column magnitude2, k_t, fx, fy, fz, limit;
+        for (int k = 0; k < w; ++k) {
+            k_t[k] = step::sticking_stiffness(ratio, c.effective_modulus[k], c.contact_radius[k]);
+            limit[k] = step::sliding_limit(mu, absolute, c.normal_force[k]);
+            magnitude2[k] = step::load_spring(sx[k], sy[k], sz[k], factor[k], c.normal_x[k], c.normal_y[k], c.normal_z[k],
+                                              c.increment_x[k], c.increment_y[k], c.increment_z[k], k_t[k], fx[k], fy[k],
+                                              fz[k]);
+        }
+        Column root = magnitude2;
+        sqrt_lanes<T>(root);
+        for (int k = 0; k < w; ++k) {
+            const bool held = (c.touching[k] > T(0)) & (c.contact_radius[k] > T(0));
+            step::slide(sx[k], sy[k], sz[k], fx[k], fy[k], fz[k], magnitude2[k], root[k], limit[k], k_t[k], held);
+            c.tangential_x[k] = fx[k];
+            c.tangential_y[k] = fy[k];
+            c.tangential_z[k] = fz[k];
+        }
+        for (int k = 0; k < c.size; ++k) {
+            auto& e = history(k).elongation;
+            e[0] = sx[k];
+            e[1] = sy[k];
+            e[2] = sz[k];
+        }
+    }
+};
+
+}  // namespace powdem
