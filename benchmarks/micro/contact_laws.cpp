@@ -380,7 +380,7 @@ BENCHMARK_CAPTURE(BM_ContactModel_friction, slide, T(1e-4),
 
 // ---------------------------------------------------------------------------------------------
 // Hertz + Coulomb for 64 contacts: one evaluate() per contact against one evaluate_lanes() for
-// all (contact_lanes.hpp). Time per contact. The contacts are the Fig. 3 pair at overlaps
+// all (lanes/lane_kernel.hpp: the laws' lane kernels). Time per contact. The contacts are the Fig. 3 pair at overlaps
 // spread over 1e-4-1e-2 R, unit normals and increments scattered so that a quarter slide; each
 // iteration starts from the same 64 springs (copied, as the history bookkeeping above).
 struct LaneScene {

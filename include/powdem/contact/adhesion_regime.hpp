@@ -1,5 +1,5 @@
 #pragma once
-// Where an adhesion parameter c (Eq. 6) stands against the limits of the model (model.md section 3).
+// Where an adhesion parameter c (Eq. 6) stands against the limits of the model (docs/theory.md section 3).
 
 #include <cstdint>
 #include <numbers>
@@ -9,26 +9,31 @@
 
 namespace powdem {
 
+/// Where the adhesion parameter c (Eq. 6) of a contact stands against the model's limits.
 enum class AdhesionRegime : std::uint8_t {
-    none,                   // c = 0: no adhesion
-    asymptotic,             // c < 0.0085: the small-c (JKR crown) asymptotics hold
-    elastic_unloading,      // c <= 0.1: predominantly elastic unloading, the model's range
-    beyond_model,           // 0.1 < c <= 0.540: outside the elastic-unloading regime (reported)
-    tensile_at_onset,       // 0.540 < c <= 2: Eq. 20 has no root, tensile already at a = a0
-    plastic_separation,     // c > 2: separation by bulk plastic flow, outside the model
+    none,                   ///< c = 0: no adhesion
+    asymptotic,             ///< c < 0.0085: the small-c (JKR crown) asymptotics hold
+    elastic_unloading,      ///< c <= 0.1: predominantly elastic unloading, the model's range
+    beyond_model,           ///< 0.1 < c <= 0.540: outside the elastic-unloading regime (reported)
+    tensile_at_onset,       ///< 0.540 < c <= 2: Eq. 20 has no root, tensile already at a = a0
+    plastic_separation,     ///< c > 2: separation by bulk plastic flow, outside the model
 };
 
+/// Below this c the small-c (JKR crown) asymptotics hold.
 template <Real T>
 inline constexpr T asymptotic_adhesion_limit = T(0.0085);
+/// Up to this c unloading is predominantly elastic: the model's stated range.
 template <Real T>
 inline constexpr T elastic_unloading_adhesion_limit = T(0.1);
-// pi^2 / (16 (pi - 2)): above it asin(x) - x sqrt(1-x^2) = sqrt(2c(2pi-4)) x^(3/2) has no root in (0, 1].
+/// pi^2 / (16 (pi - 2)): above it asin(x) - x sqrt(1-x^2) = sqrt(2c(2pi-4)) x^(3/2) has no root in (0, 1].
 template <Real T>
 inline constexpr T zero_load_root_adhesion_limit =
     std::numbers::pi_v<T> * std::numbers::pi_v<T> / (T(16) * (std::numbers::pi_v<T> - T(2)));
+/// Above this c the contact separates by bulk plastic flow, outside the model.
 template <Real T>
 inline constexpr T plastic_separation_adhesion_limit = T(2);
 
+/// The regime of adhesion parameter c (NaN and c <= 0: none).
 template <Real T>
 [[nodiscard]] constexpr AdhesionRegime classify_adhesion(T c) noexcept {
     if (!(c > T(0))) return AdhesionRegime::none;
@@ -39,12 +44,13 @@ template <Real T>
     return AdhesionRegime::plastic_separation;
 }
 
-// True when the contact lies outside the model's stated validity (c > 0.1).
+/// True when the contact lies outside the model's stated validity (c > 0.1).
 [[nodiscard]] constexpr bool outside_model(AdhesionRegime r) noexcept {
     return r == AdhesionRegime::beyond_model || r == AdhesionRegime::tensile_at_onset ||
            r == AdhesionRegime::plastic_separation;
 }
 
+/// A readable name of the regime, with its range of c.
 [[nodiscard]] constexpr std::string_view to_string(AdhesionRegime r) noexcept {
     switch (r) {
         case AdhesionRegime::none: return "none";

@@ -18,36 +18,37 @@
 
 namespace powdem {
 
-// The geometry of one contact for one step, as the caller (engine or harness) measures it.
+/// The geometry of one contact for one step, as the caller (engine or harness) measures it.
 template <Real T>
 struct ContactKinematics {
-    T overlap{};                                                  // h = r_p + r_q - |x_q - x_p|
-    Vector3<T> normal = Vector3<T>::UnitX();                      // unit, from the first particle to the second
-    Vector3<T> tangential_increment = Vector3<T>::Zero();         // relative displacement of the first particle
+    T overlap{};                                                  ///< h = r_p + r_q - |x_q - x_p|
+    Vector3<T> normal = Vector3<T>::UnitX();                      ///< unit, from the first particle to the second
+    Vector3<T> tangential_increment = Vector3<T>::Zero();         ///< relative displacement of the first particle
 };
 
+/// The force of one contact, on its first particle.
 template <Real T>
 struct ContactForce {
-    NormalResponse<T> normal;                      // N along -normal on the first particle
-    Vector3<T> tangential = Vector3<T>::Zero();    // on the first particle
-    // Total force on the first particle; the second gets the opposite.
+    NormalResponse<T> normal;                      ///< N along -normal on the first particle
+    Vector3<T> tangential = Vector3<T>::Zero();    ///< on the first particle
+    /// Total force on the first particle; the second gets the opposite.
     [[nodiscard]] Vector3<T> on_first(const Vector3<T>& n) const { return -normal.force * n + tangential; }
 };
 
 namespace detail {
 
-// Both histories side by side; an empty one takes no room. When both are empty the whole history
-// is empty too (two members of the same empty type could not share an address, so that case holds
-// its empty members as statics).
+/// Both histories side by side; an empty one takes no room. When both are empty the whole history
+/// is empty too (two members of the same empty type could not share an address, so that case holds
+/// its empty members as statics).
 template <class NormalHistory, class TangentialHistory,
           bool both_empty = std::is_empty_v<NormalHistory> && std::is_empty_v<TangentialHistory>>
 struct CombinedHistory {
     [[no_unique_address]] NormalHistory normal{};
     [[no_unique_address]] TangentialHistory tangential{};
 
-    // Active (must not be dropped by a contact store) when either part is.
+    /// Active (must not be dropped by a contact store) when either part is.
     [[nodiscard]] bool active() const noexcept { return history_is_active(normal) || history_is_active(tangential); }
-    // Exchanging which particle is first: each part that stores oriented data reverses it.
+    /// Exchanging which particle is first: each part that stores oriented data reverses it.
     void swap_roles() noexcept {
         swap_history_roles(normal);
         swap_history_roles(tangential);
@@ -89,12 +90,17 @@ public:
     /// evaluated lane by lane inside evaluate_lanes.
     static constexpr bool has_lane_kernel = LaneScalar<scalar_type> && (!has_tangential || LaneKernel<Tangential>);
 
+    /// The model of the two laws (copied in).
     explicit ContactModel(Normal normal = Normal{}, Tangential tangential = Tangential{})
         : normal_(std::move(normal)), tangential_(std::move(tangential)) {}
 
+    /// The normal law.
     [[nodiscard]] const Normal& normal() const noexcept { return normal_; }
+    /// The tangential law.
     [[nodiscard]] const Tangential& tangential() const noexcept { return tangential_; }
 
+    /// One contact: the normal law at k.overlap, then the tangential law with its response;
+    /// advances history.
     [[nodiscard]] ContactForce<scalar_type> evaluate(const ContactKinematics<scalar_type>& k,
                                                      const PairProperties<scalar_type>& pair,
                                                      history_type& history) const noexcept {
@@ -106,8 +112,10 @@ public:
         return out;
     }
 
-    // evaluate() for every lane of c; history(k) is lane k's history_type and pair(k) its
-    // PairProperties (k < c.size).
+    /// evaluate() for every lane of c; history(k) is lane k's history_type and pair(k) its
+    /// PairProperties (called for k < c.size only). The normal law's lane kernel fills the normal
+    /// columns (without one, its evaluate() runs lane by lane through pair_needs_evaluation, as the
+    /// engine's per-contact loop), then the tangential law's kernel the tangential ones.
     template <class HistoryOf, class PairOf>
         requires has_lane_kernel
     void evaluate_lanes(ContactLanes<scalar_type>& c, HistoryOf&& history, PairOf&& pair) const noexcept {
@@ -150,19 +158,20 @@ public:
         }
     }
 
-    // The larger of the normal and tangential stiffness, for the critical time step.
+    /// The larger of the normal and tangential stiffness, for the critical time step.
     [[nodiscard]] scalar_type stiffness(scalar_type overlap, const PairProperties<scalar_type>& pair,
                                         const history_type& history) const noexcept {
         const scalar_type kn = normal_.stiffness(overlap, pair, history.normal);
         if constexpr (!has_tangential) {
             return kn;
         } else {
-            auto scratch = history.normal;  // the state is not advanced by a stiffness query
+            auto scratch = history.normal;  ///< the state is not advanced by a stiffness query
             const auto response = normal_.evaluate(overlap, pair, scratch);
             return std::max(kn, tangential_.stiffness(response, pair));
         }
     }
 
+    /// The normal law's interaction range: the largest surface gap at which the pair still acts.
     [[nodiscard]] scalar_type interaction_range(const PairProperties<scalar_type>& pair) const noexcept {
         return normal_.interaction_range(pair);
     }

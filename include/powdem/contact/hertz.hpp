@@ -1,5 +1,5 @@
 #pragma once
-// Hertz elastic contact (model.md section 2): reversible, no adhesion, no memory. The only law of
+// Hertz elastic contact (docs/theory.md section 2): reversible, no adhesion, no memory. The only law of
 // hard-hard pairs, and the start of every soft contact.
 
 #include <algorithm>
@@ -11,36 +11,40 @@
 
 namespace powdem {
 
+/// Hertz elastic contact (docs/theory.md section 2): N = (4/3) E_pq sqrt(r_pq) h^(3/2), a^2 = r_pq h.
+/// Reversible, no adhesion, no memory. Its lane kernel: lanes/hertz_lanes.hpp.
 template <Real T>
 class Hertz {
 public:
-    using scalar_type = T;
-    using history_type = NoHistory;
+    using scalar_type = T;           ///< float, double or long double
+    using history_type = NoHistory;  ///< no memory
 
-    // N_H = (4/3) E_pq sqrt(r_pq) h^(3/2), written (4/3) E_pq a h with a = sqrt(r_pq h): one square
-    // root, shared with the contact radius (the force loop's cost is in its square roots).
-    // A NaN overlap gives a NaN force (never a plausible 0).
+    /// N_H = (4/3) E_pq sqrt(r_pq) h^(3/2), written (4/3) E_pq a h with a = sqrt(r_pq h): one square
+    /// root, shared with the contact radius (the force loop's cost is in its square roots).
+    /// A NaN overlap gives a NaN force (never a plausible 0).
     [[nodiscard]] static T force(T h, const PairProperties<T>& pair) noexcept {
         if (h <= T(0)) return T(0);
         return force_from_radius(h, std::sqrt(pair.effective_radius * h), pair);
     }
 
-    // a^2 = r_pq h
+    /// a^2 = r_pq h
     [[nodiscard]] static T contact_radius(T h, const PairProperties<T>& pair) noexcept {
         return h <= T(0) ? T(0) : std::sqrt(pair.effective_radius * h);
     }
 
+    /// The force and contact radius at overlap h; separated (no force) for h <= 0.
     [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type&) const noexcept {
         if (h <= T(0)) return {T(0), T(0), NormalState::separated};
         const T a = std::sqrt(pair.effective_radius * h);
         return {force_from_radius(h, a, pair), a, NormalState::elastic};
     }
 
-    // dN/dh = 2 E_pq a
+    /// dN/dh = 2 E_pq a
     [[nodiscard]] T stiffness(T h, const PairProperties<T>& pair, const history_type&) const noexcept {
         return T(2) * pair.effective_modulus * contact_radius(h, pair);
     }
 
+    /// 0: Hertz acts only while the surfaces overlap.
     [[nodiscard]] T interaction_range(const PairProperties<T>&) const noexcept { return T(0); }
 
 private:

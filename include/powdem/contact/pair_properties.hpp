@@ -10,35 +10,36 @@
 
 namespace powdem {
 
-// What every contact law reads about a pair. Built (and validated) by make_pair_properties or a
-// SpeciesTable, never in a force loop.
+/// What every contact law reads about a pair. Built (and validated) by make_pair_properties or a
+/// SpeciesTable, never in a force loop.
 template <Real T>
 struct PairProperties {
-    T effective_radius{};   // r_pq, Eq. 1
-    T effective_modulus{};  // E_pq, Eq. 2
-    T yield_stress = std::numeric_limits<T>::infinity();  // Sigma_pq, Eq. 3; +inf: hard-hard
-    T work_of_adhesion{};   // w of the pair, J/m^2
+    T effective_radius{};   ///< r_pq, Eq. 1
+    T effective_modulus{};  ///< E_pq, Eq. 2
+    T yield_stress = std::numeric_limits<T>::infinity();  ///< Sigma_pq, Eq. 3; +inf: hard-hard
+    T work_of_adhesion{};   ///< w of the pair, J/m^2
 
-    // p0 = 3 Sigma_pq, the uniform pressure under a perfectly plastic contact.
+    /// p0 = 3 Sigma_pq, the uniform pressure under a perfectly plastic contact.
     [[nodiscard]] T contact_pressure() const noexcept { return T(3) * yield_stress; }
+    /// True for a hard-hard pair (Sigma_pq = +inf): it never yields or adheres.
     [[nodiscard]] bool is_elastic() const noexcept { return yield_stress == std::numeric_limits<T>::infinity(); }
 };
 
-// Eq. 1
+/// Eq. 1
 template <Real T>
 T effective_radius(T radius_p, T radius_q) noexcept {
     return radius_p * radius_q / (radius_p + radius_q);
 }
 
-// Eq. 2
+/// Eq. 2
 template <Real T>
 T effective_modulus(const Material<T>& p, const Material<T>& q) noexcept {
     return T(1) / ((T(1) - p.poisson_ratio * p.poisson_ratio) / p.youngs_modulus +
                    (T(1) - q.poisson_ratio * q.poisson_ratio) / q.youngs_modulus);
 }
 
-// Eq. 1-3 for the pair (p, q) with the given pair work of adhesion. A hard-hard pair never
-// adheres (model.md section 1), whatever w is passed.
+/// Eq. 1-3 for the pair (p, q) with the given pair work of adhesion. A hard-hard pair never
+/// adheres (docs/theory.md section 1), whatever w is passed.
 template <Real T>
 PairProperties<T> make_pair_properties(const Material<T>& p, T radius_p, const Material<T>& q, T radius_q,
                                        T work_of_adhesion) {
@@ -55,7 +56,7 @@ PairProperties<T> make_pair_properties(const Material<T>& p, T radius_p, const M
     return pair;
 }
 
-// Same species on both sides: w is the material's own.
+/// Same species on both sides: w is the material's own.
 template <Real T>
 PairProperties<T> make_pair_properties(const Material<T>& m, T radius_p, T radius_q) {
     return make_pair_properties(m, radius_p, m, radius_q, m.work_of_adhesion);

@@ -1,5 +1,5 @@
 #pragma once
-// Materials of several particle species and how unlike pairs mix (model.md section 1).
+// Materials of several particle species and how unlike pairs mix (docs/theory.md section 1).
 
 #include <cmath>
 #include <cstddef>
@@ -12,17 +12,19 @@
 
 namespace powdem {
 
-// Precomputes E_pq (Eq. 2), Sigma_pq (Eq. 3) and w_pq for every species pair, so that a force
-// loop builds a pair's properties from two species indices and two radii without validation.
-//
-// Work of adhesion of unlike species, where the paper is silent for soft-soft pairs:
-//   - hard-hard (both elastic): 0, always (section 1);
-//   - soft-hard: the soft species' w (section 8.3: "soft-hard contacts have the soft-soft w");
-//   - two different soft species: the geometric mean sqrt(w_p w_q), the usual combining rule for
-//     dispersion-dominated adhesion. set_work_of_adhesion overrides any pair.
+/// Precomputes E_pq (Eq. 2), Sigma_pq (Eq. 3) and w_pq for every species pair, so that a force
+/// loop builds a pair's properties from two species indices and two radii without validation.
+///
+/// Work of adhesion of unlike species, where the paper is silent for soft-soft pairs:
+///   - hard-hard (both elastic): 0, always (section 1);
+///   - soft-hard: the soft species' w (section 8.3: "soft-hard contacts have the soft-soft w");
+///   - two different soft species: the geometric mean sqrt(w_p w_q), the usual combining rule for
+///     dispersion-dominated adhesion. set_work_of_adhesion overrides any pair.
 template <Real T>
 class SpeciesTable {
 public:
+    /// Validates every material (throws invalid_parameter naming the field) and mixes every pair;
+    /// at least one material.
     explicit SpeciesTable(std::vector<Material<T>> materials) : materials_(std::move(materials)) {
         if (materials_.empty()) {
             throw invalid_parameter("powdem: number of materials = 0 is outside the allowed range [1, +inf)");
@@ -42,13 +44,15 @@ public:
         }
     }
 
+    /// The number of species.
     [[nodiscard]] std::size_t size() const noexcept { return materials_.size(); }
+    /// The material of a species (throws invalid_parameter outside [0, size())).
     [[nodiscard]] const Material<T>& material(std::size_t species) const {
         require_species(species);
         return materials_[species];
     }
 
-    // Overrides w for the unordered pair (p, q). Hard-hard pairs must stay cohesionless.
+    /// Overrides w for the unordered pair (p, q). Hard-hard pairs must stay cohesionless.
     void set_work_of_adhesion(std::size_t p, std::size_t q, T w) {
         require_species(p);
         require_species(q);
@@ -61,15 +65,15 @@ public:
         pairs_[q * size() + p].work_of_adhesion = w;
     }
 
-    // Properties of a contact between a particle of species p (radius r_p) and one of species q.
-    // Not validated: species indices and radii are checked where particles are created.
+    /// Properties of a contact between a particle of species p (radius r_p) and one of species q.
+    /// Not validated: species indices and radii are checked where particles are created.
     [[nodiscard]] PairProperties<T> pair(std::size_t p, std::size_t q, T r_p, T r_q) const noexcept {
         PairProperties<T> pair = pairs_[p * size() + q];
         pair.effective_radius = effective_radius(r_p, r_q);
         return pair;
     }
 
-    // Checked variant for set-up code and tests.
+    /// Checked variant for set-up code and tests.
     [[nodiscard]] PairProperties<T> checked_pair(std::size_t p, std::size_t q, T r_p, T r_q) const {
         require_species(p);
         require_species(q);
@@ -94,7 +98,7 @@ private:
     }
 
     std::vector<Material<T>> materials_;
-    std::vector<PairProperties<T>> pairs_;  // row-major species x species
+    std::vector<PairProperties<T>> pairs_;  ///< row-major species x species
 };
 
 }  // namespace powdem

@@ -33,14 +33,17 @@ struct lane_kernel<CoulombFriction<T>> {
             sy[k] = e[1];
             sz[k] = e[2];
         }
+        // Rotate into the current plane: the length-restoring factor where needed, 1 elsewhere.
         Column factor;
-        for (int k = 0; k < w; ++k)
-            factor[k] = step::rotate_into_plane(sx[k], sy[k], sz[k], c.normal_x[k], c.normal_y[k], c.normal_z[k]);
-        sqrt_lanes<T>(factor);
+        for (int k = 0; k < w; ++k) {
+            const auto p = step::project_into_plane(sx[k], sy[k], sz[k], c.normal_x[k], c.normal_y[k], c.normal_z[k]);
+            factor[k] = lane_select(step::needs_length_restore(p), step::restore_factor2(p), T(1));
+        }
+        sqrt_lanes<T>(factor);  // sqrt(1) = 1 exactly: as evaluate, which skips it there
         Column magnitude2, k_t, fx, fy, fz, limit;
         for (int k = 0; k < w; ++k) {
             k_t[k] = step::sticking_stiffness(ratio, c.effective_modulus[k], c.contact_radius[k]);
-            limit[k] = step::sliding_limit(mu, absolute, c.normal_force[k]);
+            limit[k] = step::sliding_limit(mu, absolute, c.normal_force[k], step::BitSelect{});
             magnitude2[k] = step::load_spring(sx[k], sy[k], sz[k], factor[k], c.normal_x[k], c.normal_y[k], c.normal_z[k],
                                               c.increment_x[k], c.increment_y[k], c.increment_z[k], k_t[k], fx[k], fy[k],
                                               fz[k]);
@@ -48,11 +51,17 @@ struct lane_kernel<CoulombFriction<T>> {
         Column root = magnitude2;
         sqrt_lanes<T>(root);
         for (int k = 0; k < w; ++k) {
-            const bool held = (c.touching[k] > T(0)) & (c.contact_radius[k] > T(0));
-            step::slide(sx[k], sy[k], sz[k], fx[k], fy[k], fz[k], magnitude2[k], root[k], limit[k], k_t[k], held);
-            c.tangential_x[k] = fx[k];
-            c.tangential_y[k] = fy[k];
-            c.tangential_z[k] = fz[k];
+            // Both sides of each decision, then the one evaluate takes.
+            T gx = fx[k], gy = fy[k], gz = fz[k], tx, ty, tz;
+            step::slide_to_limit(gx, gy, gz, tx, ty, tz, root[k], limit[k], k_t[k]);
+            const bool sliding = step::is_sliding(magnitude2[k], limit[k]);
+            const bool held = step::is_held(c.touching[k] > T(0), c.contact_radius[k]);
+            sx[k] = lane_select(held, lane_select(sliding, tx, sx[k]), T(0));
+            sy[k] = lane_select(held, lane_select(sliding, ty, sy[k]), T(0));
+            sz[k] = lane_select(held, lane_select(sliding, tz, sz[k]), T(0));
+            c.tangential_x[k] = lane_select(held, lane_select(sliding, gx, fx[k]), T(0));
+            c.tangential_y[k] = lane_select(held, lane_select(sliding, gy, fy[k]), T(0));
+            c.tangential_z[k] = lane_select(held, lane_select(sliding, gz, fz[k]), T(0));
         }
         for (int k = 0; k < c.size; ++k) {
             auto& e = history(k).elongation;

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Arithmetic over lanes of contacts: the SIMD square root, the bitwise select, the reductions,
-/// and whether the build vectorises them. With contact_lanes.hpp, the only powdem headers with
-/// intrinsics; lane kernels (lane_kernel.hpp) and the engine's force loop are written with these.
+/// and whether the build vectorises them. The only powdem header with intrinsics: lane kernels
+/// (lane_kernel.hpp) and the engine's force loop are written with these.
 ///
 /// A law evaluated one contact at a time is bound by its latency chain (square root, division,
 /// the Coulomb check's branches); lanes run at the units' throughput instead (docs/performance.md).
