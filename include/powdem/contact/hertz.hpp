@@ -24,7 +24,7 @@ public:
     /// A NaN overlap gives a NaN force (never a plausible 0).
     [[nodiscard]] static T force(T h, const PairProperties<T>& pair) noexcept {
         if (h <= T(0)) return T(0);
-        return force_from_radius(h, std::sqrt(pair.effective_radius * h), pair);
+        return force_at_radius(h, std::sqrt(pair.effective_radius * h), pair.effective_modulus);
     }
 
     /// a^2 = r_pq h
@@ -36,7 +36,7 @@ public:
     [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type&) const noexcept {
         if (h <= T(0)) return {T(0), T(0), NormalState::separated};
         const T a = std::sqrt(pair.effective_radius * h);
-        return {force_from_radius(h, a, pair), a, NormalState::elastic};
+        return {force_at_radius(h, a, pair.effective_modulus), a, NormalState::elastic};
     }
 
     /// dN/dh = 2 E_pq a
@@ -47,9 +47,10 @@ public:
     /// 0: Hertz acts only while the surfaces overlap.
     [[nodiscard]] T interaction_range(const PairProperties<T>&) const noexcept { return T(0); }
 
-private:
-    static T force_from_radius(T h, T a, const PairProperties<T>& pair) noexcept {
-        return T(4) / T(3) * pair.effective_modulus * a * h;
+    /// N_H = (4/3) E_pq a h at overlap h > 0 with contact radius a = sqrt(r_pq h): the one formula
+    /// of evaluate() and of the lane kernel (lanes/hertz_lanes.hpp), so both give the same bits.
+    [[nodiscard]] static T force_at_radius(T h, T a, T effective_modulus) noexcept {
+        return T(4) / T(3) * effective_modulus * a * h;
     }
 };
 

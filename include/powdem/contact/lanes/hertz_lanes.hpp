@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The lane kernel of Hertz (lane_kernel.hpp): Hertz::evaluate for every lane at once, the same
-/// operations lane by lane, so the same bits.
+/// The lane kernel of Hertz (lane_kernel.hpp): Hertz::evaluate for every lane at once, its formula
+/// (Hertz::force_at_radius) lane by lane, so the same bits.
 
 #include "powdem/contact/hertz.hpp"
 #include "powdem/contact/lanes/contact_lanes.hpp"
@@ -23,7 +23,7 @@ struct lane_kernel<Hertz<T>> {
         for (int k = 0; k < w; ++k) {
             const bool apart = c.overlap[k] <= T(0);  // a NaN overlap is not apart: its force stays NaN
             const T a = c.contact_radius[k];
-            const T n = T(4) / T(3) * c.effective_modulus[k] * a * c.overlap[k];
+            const T n = Hertz<T>::force_at_radius(c.overlap[k], a, c.effective_modulus[k]);
             c.contact_radius[k] = lane_select(apart, T(0), a);
             c.normal_force[k] = lane_select(apart, T(0), n);
             c.touching[k] = lane_select(apart, T(0), T(1));
