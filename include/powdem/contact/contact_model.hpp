@@ -8,6 +8,9 @@
 #include "powdem/contact/concepts.hpp"
 #include "powdem/contact/contact_history.hpp"
 #include "powdem/contact/lanes/contact_lanes.hpp"
+#include "powdem/contact/lanes/coulomb_friction_lanes.hpp"
+#include "powdem/contact/lanes/hertz_lanes.hpp"
+#include "powdem/contact/lanes/lane_kernel.hpp"
 #include "powdem/contact/no_law.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
@@ -15,41 +18,38 @@
 
 namespace powdem {
 
-// The geometry of one contact for one step, as the caller (engine or harness) measures it.
+/// The geometry of one contact for one step, as the caller (engine or harness) measures it.
 template <Real T>
 struct ContactKinematics {
-    T overlap{};                                                  // h = r_p + r_q - |x_q - x_p|
-    Vector3<T> normal = Vector3<T>::UnitX();                      // unit, from the first particle to the second
-    Vector3<T> tangential_increment = Vector3<T>::Zero();         // relative displacement of the first particle
+    T overlap{};                                                  ///< h = r_p + r_q - |x_q - x_p|
+    Vector3<T> normal = Vector3<T>::UnitX();                      ///< unit, from the first particle to the second
+    Vector3<T> tangential_increment = Vector3<T>::Zero();         ///< relative displacement of the first particle
 };
 
+/// The force of one contact, on its first particle.
 template <Real T>
 struct ContactForce {
-    NormalResponse<T> normal;                      // N along -normal on the first particle
-    Vector3<T> tangential = Vector3<T>::Zero();    // on the first particle
-    // Total force on the first particle; the second gets the opposite.
+    NormalResponse<T> normal;                      ///< N along -normal on the first particle
+    Vector3<T> tangential = Vector3<T>::Zero();    ///< on the first particle
+    /// Total force on the first particle; the second gets the opposite.
     [[nodiscard]] Vector3<T> on_first(const Vector3<T>& n) const { return -normal.force * n + tangential; }
 };
 
 namespace detail {
 
-// Both histories side by side; an empty one takes no room. When both are empty the whole history
-// is empty too (two members of the same empty type could not share an address, so that case holds
-// its empty members as statics).
+/// Both histories side by side; an empty one takes no room. When both are empty the whole history
+/// is empty too (two members of the same empty type could not share an address, so that case holds
+/// its empty members as statics).
 template <class NormalHistory, class TangentialHistory,
           bool both_empty = std::is_empty_v<NormalHistory> && std::is_empty_v<TangentialHistory>>
 struct CombinedHistory {
     [[no_unique_address]] NormalHistory normal{};
     [[no_unique_address]] TangentialHistory tangential{};
 
-    // Active (must not be dropped by a contact store) when either part is.
+    /// Active (must not be dropped by a contact store) when either part is.
     [[nodiscard]] bool active() const noexcept { return history_is_active(normal) || history_is_active(tangential); }
-    // Exchanging which particle is first: each part that stores oriented data reverses it.
+    /// Exchanging which particle is first: each part that stores oriented data reverses it.
     void swap_roles() noexcept {
-        static_assert(history_is_reorderable<NormalHistory>,
-                      "a normal history with oriented data needs swap_roles() (or swap_symmetric = true)");
-        static_assert(history_is_reorderable<TangentialHistory>,
-                      "a tangential history with oriented data needs swap_roles() (or swap_symmetric = true)");
         swap_history_roles(normal);
         swap_history_roles(tangential);
     }
@@ -63,28 +63,44 @@ struct CombinedHistory<NormalHistory, TangentialHistory, true> {
 
 }  // namespace detail
 
-template <NormalLaw Normal, TangentialLaw Tangential = NoTangentialForce<typename Normal::scalar_type>>
-    requires std::same_as<typename Normal::scalar_type, typename Tangential::scalar_type>
+/// A normal law composed with a tangential law (NoTangentialForce: none), evaluated contact by
+/// contact (evaluate) or a block of contacts at once (evaluate_lanes) where the laws have lane
+/// kernels (lanes/lane_kernel.hpp). A law that misses a requirement of NormalLaw or TangentialLaw
+/// (concepts.hpp) fails here with one message per missing member.
+template <class Normal, class Tangential = NoTangentialForce<typename Normal::scalar_type>>
 class ContactModel {
+    static_assert(detail::check_normal_law<Normal>(), "ContactModel: Normal is not a NormalLaw (see the messages above)");
+    static_assert(detail::check_tangential_law<Tangential>(),
+                  "ContactModel: Tangential is not a TangentialLaw (see the messages above)");
+    static_assert(std::same_as<typename Normal::scalar_type, typename Tangential::scalar_type>,
+                  "ContactModel: the normal and tangential laws must have the same scalar_type");
+
 public:
-    using scalar_type = typename Normal::scalar_type;
-    using normal_law = Normal;
-    using tangential_law = Tangential;
+    using scalar_type = typename Normal::scalar_type;  ///< float, double or long double
+    using normal_law = Normal;                         ///< the normal law
+    using tangential_law = Tangential;                 ///< the tangential law
+    /// Both laws' histories side by side (an empty one takes no room); a ContactHistory.
     using history_type = detail::CombinedHistory<typename Normal::history_type, typename Tangential::history_type>;
+    /// False when the tangential law is NoTangentialForce: no tangential work or memory.
     static constexpr bool has_tangential = !std::is_same_v<Tangential, NoTangentialForce<scalar_type>>;
 
-    // The model evaluates lanes of contacts at once (contact_lanes.hpp), and the engine calls
-    // evaluate_lanes instead of evaluate per contact: when the tangential law has a lane kernel (or
-    // there is none). A normal law without one (the state machines of the elastic-plastic laws) is
-    // then evaluated lane by lane inside evaluate_lanes.
-    static constexpr bool has_lane_kernel = LaneScalar<scalar_type> && (!has_tangential || LaneTangentialLaw<Tangential>);
+    /// The model evaluates lanes of contacts at once (evaluate_lanes), which the engine then calls
+    /// instead of evaluate per contact: when the tangential law has a lane kernel (LaneKernel), or
+    /// there is none. A normal law without one (the state machines of the elastic-plastic laws) is
+    /// evaluated lane by lane inside evaluate_lanes.
+    static constexpr bool has_lane_kernel = LaneScalar<scalar_type> && (!has_tangential || LaneKernel<Tangential>);
 
+    /// The model of the two laws (copied in).
     explicit ContactModel(Normal normal = Normal{}, Tangential tangential = Tangential{})
         : normal_(std::move(normal)), tangential_(std::move(tangential)) {}
 
+    /// The normal law.
     [[nodiscard]] const Normal& normal() const noexcept { return normal_; }
+    /// The tangential law.
     [[nodiscard]] const Tangential& tangential() const noexcept { return tangential_; }
 
+    /// One contact: the normal law at k.overlap, then the tangential law with its response;
+    /// advances history.
     [[nodiscard]] ContactForce<scalar_type> evaluate(const ContactKinematics<scalar_type>& k,
                                                      const PairProperties<scalar_type>& pair,
                                                      history_type& history) const noexcept {
@@ -96,13 +112,16 @@ public:
         return out;
     }
 
-    // evaluate() for every lane of c; history(k) is lane k's history_type and pair(k) its
-    // PairProperties (k < c.size).
+    /// evaluate() for every lane of c; history(k) is lane k's history_type and pair(k) its
+    /// PairProperties (called for k < c.size only). The normal law's lane kernel fills the normal
+    /// columns (without one, its evaluate() runs lane by lane through pair_needs_evaluation, as the
+    /// engine's per-contact loop), then the tangential law's kernel the tangential ones.
     template <class HistoryOf, class PairOf>
         requires has_lane_kernel
     void evaluate_lanes(ContactLanes<scalar_type>& c, HistoryOf&& history, PairOf&& pair) const noexcept {
-        if constexpr (LaneNormalLaw<Normal>) {
-            normal_.evaluate_lanes(c);
+        if constexpr (LaneKernel<Normal>) {
+            lane_kernel<Normal>::evaluate(
+                normal_, c, [&](int k) -> typename Normal::history_type& { return history(k).normal; }, pair);
         } else {
             c.normal_force.fill(scalar_type(0));
             c.contact_radius.fill(scalar_type(0));
@@ -119,7 +138,8 @@ public:
             }
         }
         if constexpr (has_tangential) {
-            tangential_.evaluate_lanes(c, [&](int k) -> typename Tangential::history_type& { return history(k).tangential; });
+            lane_kernel<Tangential>::evaluate(
+                tangential_, c, [&](int k) -> typename Tangential::history_type& { return history(k).tangential; }, pair);
         } else {
             c.tangential_x.fill(scalar_type(0));
             c.tangential_y.fill(scalar_type(0));
@@ -138,19 +158,20 @@ public:
         }
     }
 
-    // The larger of the normal and tangential stiffness, for the critical time step.
+    /// The larger of the normal and tangential stiffness, for the critical time step.
     [[nodiscard]] scalar_type stiffness(scalar_type overlap, const PairProperties<scalar_type>& pair,
                                         const history_type& history) const noexcept {
         const scalar_type kn = normal_.stiffness(overlap, pair, history.normal);
         if constexpr (!has_tangential) {
             return kn;
         } else {
-            auto scratch = history.normal;  // the state is not advanced by a stiffness query
+            auto scratch = history.normal;  ///< the state is not advanced by a stiffness query
             const auto response = normal_.evaluate(overlap, pair, scratch);
             return std::max(kn, tangential_.stiffness(response, pair));
         }
     }
 
+    /// The normal law's interaction range: the largest surface gap at which the pair still acts.
     [[nodiscard]] scalar_type interaction_range(const PairProperties<scalar_type>& pair) const noexcept {
         return normal_.interaction_range(pair);
     }
