@@ -22,8 +22,13 @@
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/contact/species_table.hpp"
 
+#include "powdem/analysis/hencky_strain.hpp"
+#include "powdem/analysis/observation.hpp"
+#include "powdem/analysis/packing_snapshot.hpp"
 #include "powdem/analysis/packing_statistics.hpp"
+#include "powdem/analysis/quasi_static_extrema.hpp"
 #include "powdem/analysis/quasi_static_indicators.hpp"
+#include "powdem/analysis/simulation_view.hpp"
 #include "powdem/analysis/springback.hpp"
 
 #include "powdem/cell/affine_deformation.hpp"
@@ -45,13 +50,24 @@
 
 #include "powdem/stress/love_weber.hpp"
 
+#include "powdem/control/compaction_protocol.hpp"
+#include "powdem/control/controlled_simulation.hpp"
+#include "powdem/control/controller.hpp"
+#include "powdem/control/observer.hpp"
 #include "powdem/control/run.hpp"
+#include "powdem/control/settle_hold.hpp"
+#include "powdem/control/stage.hpp"
 #include "powdem/control/stop_criteria.hpp"
+#include "powdem/control/stop_criterion.hpp"
 #include "powdem/control/strain_rate_control.hpp"
+#include "powdem/control/tapered_rate.hpp"
+#include "powdem/control/tensile_failure.hpp"
 
 #include "powdem/packing/random_packing.hpp"
 
 #include "powdem/io/checkpoint.hpp"
+#include "powdem/io/history_csv.hpp"
+#include "powdem/io/vtk_snapshot.hpp"
 
 #include "powdem/simulation/simulation.hpp"
 #include "powdem/simulation/simulation_failure.hpp"

@@ -1,4 +1,4 @@
-// The analytical springback of a monosize compact (model.md section 7, Eq. 16-21): Eq. 16 values
+// The analytical springback of a monosize compact (docs/theory.md section 7, Eq. 16-21): Eq. 16 values
 // and its inverse; Eq. 18 re-derived from Eq. 16-17 and the full elastic recovery of Eq. 10; Eq. 19
 // as the first-order form of Eq. 18 with the derived rate; Eq. 20-21 against an independent root
 // and against Eq. 17 to first order; the c-limits; and the validation of the inputs.
@@ -36,7 +36,7 @@ void report(const char* what, LD value) {
     }
 }
 
-// The paper's reference material (model.md section 8): E_pq of two identical spheres, p0 = 3 Sigma.
+// The paper's reference material (docs/theory.md section 8): E_pq of two identical spheres, p0 = 3 Sigma.
 constexpr LD fig3_modulus = 120e9L / (2 * (1 - 0.34L * 0.34L));
 constexpr LD fig3_pressure = 3 * 400e6L;
 constexpr LD fig3_radius = 150e-6L;

@@ -36,6 +36,13 @@ struct FakeSimulation {
     [[nodiscard]] double relative_density() const { return density; }
     [[nodiscard]] double coordination() const { return z; }
     [[nodiscard]] std::uint64_t step_count() const { return steps; }
+    [[nodiscard]] double time_step() const { return dt; }
+    // The cell, for criteria that read its volume: volume = solid volume / density (solid 1 m^3).
+    struct Cell {
+        double v;
+        [[nodiscard]] double volume() const { return v; }
+    };
+    [[nodiscard]] Cell cell() const { return {1.0 / density}; }
     void set_velocity_gradient(const Matrix3<double>& l) { gradient = l; }
     void step() {
         if (throw_at_step > 0 && steps + 1 == throw_at_step) throw std::runtime_error("fake failure");

@@ -1,5 +1,5 @@
 #pragma once
-// Statistics of the contacts of a packing (model.md sections 3, 7, 8): coordination, the share of
+// Statistics of the contacts of a packing (docs/theory.md sections 3, 7, 8): coordination, the share of
 // contacts never loaded plastically, detached (snapped) pairs, the mean a/a0 and c-bar over
 // soft-soft contacts, and the elastic energy estimate used by the quasi-static indicators.
 // Works on any simulation that offers for_each_contact / for_each_listed_pair (Simulation does);
@@ -22,7 +22,7 @@ struct PackingStatistics {
     std::size_t elastic_contacts = 0;     // touching, never loaded past h_y (Hertz state)
     std::size_t detached_pairs = 0;       // listed pairs that snapped or unloaded to zero and have not re-touched
     std::size_t soft_contacts = 0;        // touching soft-soft pairs with a plastic history
-    std::size_t outside_model = 0;        // of those, c > 0.1 (model.md section 3)
+    std::size_t outside_model = 0;        // of those, c > 0.1 (docs/theory.md section 3)
     T coordination = T(0);                // 2 contacts / particles
     T elastic_contact_fraction = T(0);    // elastic_contacts / contacts
     T mean_contact_force = T(0);          // mean |N n + T t| over touching contacts

@@ -1,5 +1,5 @@
 #pragma once
-// Quasi-static indicators (model.md section 6): evidence that a run stayed near equilibrium.
+// Quasi-static indicators (docs/theory.md section 6): evidence that a run stayed near equilibrium.
 //   unbalanced force ratio   mean_i |F_i| / mean_c |F_c|     (0 in static equilibrium)
 //   kinetic / elastic ratio  E_kin / sum_c N^2/(2 k_n)
 //   inertial number          I = eps_dot d sqrt(rho / |P|)   (I < 1e-3: quasi-static)

@@ -1,5 +1,5 @@
 #pragma once
-// The closed-form springback of a monosize compact (model.md section 7, Eq. 16-21).
+// The closed-form springback of a monosize compact (docs/theory.md section 7, Eq. 16-21).
 
 #include <cmath>
 #include <optional>

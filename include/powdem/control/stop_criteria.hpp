@@ -1,5 +1,5 @@
 #pragma once
-// Stop criteria of the loading paths (model.md section 8): callables `bool (const Sim&)`,
+// Stop criteria of the loading paths (docs/theory.md section 8): callables `bool (const Sim&)`,
 // evaluated after every step. Stateful ones track an extremum.
 
 #include <algorithm>
@@ -38,8 +38,18 @@ struct ReachZeroStress {
 // Tracks the extremum of an exponentially smoothed pressure (smoothing_steps, 1: raw) and only
 // accepts one deeper than threshold (Pa): at the start of a slow tension the raw pressure
 // fluctuates around zero by far more than it has yet gone negative.
+/// The plain-data state of a PassPressureMinimum (what a checkpoint stores).
+template <Real T>
+struct PressureMinimumState {
+    T minimum = T(0);             ///< the most negative (smoothed) pressure accepted so far, Pa
+    T smoothed = T(0);            ///< the exponentially smoothed pressure, Pa
+    std::uint64_t minimum_step = 0;
+    bool started = false;
+};
+
 template <Real T>
 struct PassPressureMinimum {
+    using state_type = PressureMinimumState<T>;
     T recovered_fraction = T(0.5);
     T threshold = T(0);
     T smoothing_steps = T(1);
@@ -59,6 +69,15 @@ struct PassPressureMinimum {
         return minimum < -threshold && smoothed > recovered_fraction * minimum;
     }
     [[nodiscard]] T failure_pressure() const noexcept { return -minimum; }
+    /// The tracked state as plain data.
+    [[nodiscard]] state_type state() const noexcept { return {minimum, smoothed, minimum_step, started}; }
+    /// Continues from a state() of an earlier run: the same decisions follow.
+    void restore(const state_type& s) noexcept {
+        minimum = s.minimum;
+        smoothed = s.smoothed;
+        minimum_step = s.minimum_step;
+        started = s.started;
+    }
 };
 
 // Loss of contacts: coordination below fraction x its reference value.

@@ -1,6 +1,6 @@
 #pragma once
 // Strain-rate controlled loading paths: the cell's velocity gradient L as a function of the
-// state (model.md section 8). A controller is any callable `Matrix3<T> (const Sim&)`; it may keep
+// state (docs/theory.md section 8). A controller is any callable `Matrix3<T> (const Sim&)`; it may keep
 // state (Eq. 23 has two phases). Positive rates expand the cell, negative ones compact it.
 
 #include <algorithm>
@@ -38,6 +38,14 @@ ConstantVelocityGradient<T> closed_die(T rate) {
     return {l};
 }
 
+/// L = rate I with the rate a member (TaperedRate sets it each step); the same L as isostatic(rate).
+template <Real T>
+struct IsostaticRate {
+    T rate{};
+    template <class Sim>
+    Matrix3<T> operator()(const Sim&) const noexcept { return rate * Matrix3<T>::Identity(); }
+};
+
 // Eq. 22, proportional unloading: each direction expands at e0 |s_ii / max_j |s_jj||, so the
 // most loaded direction unloads at e0 and the others in proportion to their stress.
 template <Real T>
@@ -58,8 +66,14 @@ struct ProportionalUnloading {
 
 // Eq. 23, non-proportional unloading: x3 unloads alone at e0 until |s33| < 0.7 min(|s11|, |s22|);
 // then x3 is strained only slowly (slow_fraction e0) while x1 and x2 unload at e0.
+/// The plain-data state of a NonProportionalUnloading: which phase of Eq. 23 it is in.
+struct NonProportionalUnloadingState {
+    bool axial_phase = true;
+};
+
 template <Real T>
 struct NonProportionalUnloading {
+    using state_type = NonProportionalUnloadingState;
     T rate;
     T slow_fraction;
     T switch_ratio = T(0.7);
@@ -85,6 +99,9 @@ struct NonProportionalUnloading {
         }
         return l;
     }
+    /// The phase as plain data; restore() continues from it.
+    [[nodiscard]] state_type state() const noexcept { return {axial_phase}; }
+    void restore(const state_type& s) noexcept { axial_phase = s.axial_phase; }
 };
 
 // A servo on the diagonal of the stress: directions with a target move at

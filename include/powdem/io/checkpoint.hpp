@@ -118,6 +118,13 @@ public:
         put(std::move(name), std::string(reinterpret_cast<const char*>(&v), sizeof(V)));
     }
 
+    /// The object representations of a run of trivially copyable values (observation rows).
+    template <class V>
+        requires std::is_trivially_copyable_v<V>
+    void put_values(std::string name, const std::vector<V>& v) {
+        put(std::move(name), std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(V)));
+    }
+
     // The text operator<< writes, in the classic locale. Random engines and distributions
     // define operator<< and operator>> so that reading back restores them exactly ([rand.req.eng]).
     template <class S>
@@ -157,6 +164,20 @@ public:
         }
         V v{};
         std::memcpy(static_cast<void*>(&v), bytes.data(), sizeof(V));
+        return v;
+    }
+
+    /// The values put_values() stored; the section must hold a whole number of them.
+    template <class V>
+        requires std::is_trivially_copyable_v<V> && std::default_initializable<V>
+    [[nodiscard]] std::vector<V> get_values(std::string_view name) const {
+        const std::string& bytes = get(name);
+        if (bytes.size() % sizeof(V) != 0) {
+            throw checkpoint_error("powdem: checkpoint section '" + std::string(name) + "' holds " + std::to_string(bytes.size()) +
+                                   " bytes, not a multiple of the " + std::to_string(sizeof(V)) + " of " + detail::type_name<V>());
+        }
+        std::vector<V> v(bytes.size() / sizeof(V));
+        if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), bytes.data(), bytes.size());
         return v;
     }
 

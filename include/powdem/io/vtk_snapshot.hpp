@@ -1,0 +1,97 @@
+#pragma once
+/// \file
+/// ParaView snapshots: legacy-format ASCII VTK POLYDATA, two files per snapshot.
+//   particles_<step>.vtk: one vertex per particle; point data radius, species, velocity
+//                         (fluctuation about the affine field), coordination, force.
+//   contacts_<step>.vtk:  one line per touching contact from the first centre to the minimum image
+//                         of the second (so lines across the periodic boundary stay short);
+//                         cell data normal_force (N, tensile negative) and state (NormalState).
+// The legacy format is three sections of plain numbers; no VTK library is needed to write it.
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "powdem/contact/normal_response.hpp"
+
+namespace powdem {
+
+/// Writes dir/particles_<step>.vtk and dir/contacts_<step>.vtk (step: 12 digits) of sim (a
+/// Simulation: particles(), for_each_contact()); creates dir. `title` heads line 2 of each file.
+/// Throws std::runtime_error if a file cannot be written.
+template <class Sim>
+void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const std::string& title = "powdem") {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
+    char name[64];
+    std::snprintf(name, sizeof name, "%012llu", static_cast<unsigned long long>(sim.step_count()));
+    const auto& p = sim.particles();
+    const std::size_t n = p.size();
+
+    struct Line {
+        std::size_t i;
+        double to[3];
+        double normal_force;
+        int state;
+    };
+    std::vector<Line> lines;
+    std::vector<int> coordination(n, 0);
+    sim.for_each_contact([&](const auto& c) {
+        const auto end = p.position[c.first] + c.branch;
+        lines.push_back({c.first, {double(end.x()), double(end.y()), double(end.z())}, double(c.force.normal.force),
+                         static_cast<int>(c.force.normal.state)});
+        ++coordination[c.first];
+        ++coordination[c.second];
+    });
+
+    auto open = [&](const std::string& prefix) {
+        const auto file = dir / (prefix + name + ".vtk");
+        std::ofstream out(file);
+        if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
+        out.precision(9);
+        out << "# vtk DataFile Version 3.0\n" << title << " step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
+        return std::pair{std::move(out), file};
+    };
+    {
+        auto [out, file] = open("particles_");
+        out << "POINTS " << n << " double\n";
+        for (std::size_t i = 0; i < n; ++i) out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << '\n';
+        out << "VERTICES " << n << ' ' << 2 * n << '\n';
+        for (std::size_t i = 0; i < n; ++i) out << "1 " << i << '\n';
+        out << "POINT_DATA " << n << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
+        for (std::size_t i = 0; i < n; ++i) out << p.radius[i] << '\n';
+        out << "SCALARS species int 1\nLOOKUP_TABLE default\n";
+        for (std::size_t i = 0; i < n; ++i) out << p.species[i] << '\n';
+        out << "SCALARS coordination int 1\nLOOKUP_TABLE default\n";
+        for (std::size_t i = 0; i < n; ++i) out << coordination[i] << '\n';
+        out << "VECTORS velocity double\n";
+        for (std::size_t i = 0; i < n; ++i) out << p.velocity[i].x() << ' ' << p.velocity[i].y() << ' ' << p.velocity[i].z() << '\n';
+        out << "VECTORS force double\n";
+        for (std::size_t i = 0; i < n; ++i) out << p.force[i].x() << ' ' << p.force[i].y() << ' ' << p.force[i].z() << '\n';
+        if (!out) throw std::runtime_error("error writing '" + file.string() + "'");
+    }
+    {
+        auto [out, file] = open("contacts_");
+        const std::size_t m = lines.size();
+        out << "POINTS " << 2 * m << " double\n";
+        for (const Line& l : lines) {
+            const auto& a = p.position[l.i];
+            out << a.x() << ' ' << a.y() << ' ' << a.z() << '\n' << l.to[0] << ' ' << l.to[1] << ' ' << l.to[2] << '\n';
+        }
+        out << "LINES " << m << ' ' << 3 * m << '\n';
+        for (std::size_t k = 0; k < m; ++k) out << "2 " << 2 * k << ' ' << 2 * k + 1 << '\n';
+        out << "CELL_DATA " << m << "\nSCALARS normal_force double 1\nLOOKUP_TABLE default\n";
+        for (const Line& l : lines) out << l.normal_force << '\n';
+        out << "SCALARS state int 1\nLOOKUP_TABLE default\n";
+        for (const Line& l : lines) out << l.state << '\n';
+        if (!out) throw std::runtime_error("error writing '" + file.string() + "'");
+    }
+}
+
+}  // namespace powdem
