@@ -1,4 +1,4 @@
-// powdem-compact: the numerical experiments of model.md section 8, one run per call.
+// powdem-compact: the numerical experiments of docs/theory.md section 8, one run per call.
 //
 //   powdem-compact                                   # isostatic, Fig. 3 material, D0 = 0.80, 400 particles
 //   powdem-compact --experiment closed-die --unloading non-proportional --relative-density 0.9
@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <optional>
 #include <string>
 
 #if !defined(_WIN32)
@@ -91,7 +90,7 @@ void run_with(const Scene& s, Normal normal, Tangential tangential, const std::s
     }
 }
 
-// The smallest law the scene needs (model.md sections 2-4).
+// The smallest law the scene needs (docs/theory.md sections 2-4).
 template <class Tangential>
 void dispatch_normal(const Scene& s, Tangential t, const std::string& tangential_name) {
     using namespace powdem;
@@ -135,7 +134,7 @@ void dispatch(const Scene& s) {
 
 int main(int argc, char** argv) {
     Scene s;
-    CLI::App app{"The numerical experiments of model.md section 8 (powdem): isostatic or closed-die compaction of a\n"
+    CLI::App app{"The numerical experiments of docs/theory.md section 8 (powdem): isostatic or closed-die compaction of a\n"
                  "random packing to D0, unloading to zero mean pressure and, isostatic, tension through the failure\n"
                  "pressure. Writes summary.json, history.csv, scene.toml and plots into --out.",
                  "powdem-compact"};
@@ -166,12 +165,9 @@ int main(int argc, char** argv) {
         std::printf("powdem-compact: stopped at step %llu with a checkpoint in %s (continue with --resume)\n",
                     static_cast<unsigned long long>(stop.step), s.out.c_str());
         return exit_stopped;
-    } catch (const powdem::invalid_parameter& e) {
+    } catch (const std::exception& e) {  // bad input (invalid_parameter) or a failed run
         std::cerr << "powdem-compact: error: " << e.what() << '\n';
-        return exit_usage;
-    } catch (const std::exception& e) {
-        std::cerr << "powdem-compact: error: " << e.what() << '\n';
-        return exit_failure;
+        return dynamic_cast<const powdem::invalid_parameter*>(&e) ? exit_usage : exit_failure;
     }
     if (!s.no_plot) make_plots(s);
     return exit_ok;

@@ -92,104 +92,67 @@ inline void add_scene_options(CLI::App& app, Scene& s) {
     // The last occurrence wins (a command line may repeat an option, e.g. appended by a script).
     app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     auto positive = CLI::PositiveNumber;
-    app.add_option("--experiment", s.experiment, "isostatic | closed-die (compaction along x3, x1 and x2 held)")
-        ->check(CLI::IsMember({"isostatic", "closed-die"}))
-        ->capture_default_str();
-    app.add_option("--unloading", s.unloading,
-                   "closed die: proportional (Eq. 22) | non-proportional (Eq. 23); isostatic unloading is always isostatic")
-        ->check(CLI::IsMember({"proportional", "non-proportional"}))
-        ->capture_default_str();
-    app.add_option("--adhesion-model", s.adhesion_model,
-                   "paper (Eq. 9-13 as published) | displacement-consistent (model.md section 3 (i))")
-        ->check(CLI::IsMember({"paper", "displacement-consistent"}))
-        ->capture_default_str();
+    auto opt = [&app](const char* name, auto& value, const char* help) { return app.add_option(name, value, help)->capture_default_str(); };
+    opt("--experiment", s.experiment, "isostatic | closed-die (compaction along x3, x1 and x2 held)")
+        ->check(CLI::IsMember({"isostatic", "closed-die"}));
+    opt("--unloading", s.unloading,
+        "closed die: proportional (Eq. 22) | non-proportional (Eq. 23); isostatic unloading is always isostatic")
+        ->check(CLI::IsMember({"proportional", "non-proportional"}));
+    opt("--adhesion-model", s.adhesion_model, "paper (Eq. 9-13 as published) | displacement-consistent (model.md section 3 (i))")
+        ->check(CLI::IsMember({"paper", "displacement-consistent"}));
     app.add_flag("--adhesion-during-compaction", s.adhesion_during_compaction,
-                 "contacts that unload locally during compaction feel w too (default: adhesion acts from D0 on, so one "
-                 "compacted state serves every w; docs/validation.md measures the difference)");
-    app.add_option("--particles", s.particles, "number of particles")
-        ->check(CLI::Range(std::size_t{20}, std::size_t{2'000'000}))
-        ->capture_default_str();
-    app.add_option("--initial-density", s.initial_density, "relative density of the random loose packing")
-        ->check(CLI::Range(0.05, 0.38))
-        ->capture_default_str();
-    app.add_option("--relative-density", s.relative_density, "D0 reached by compaction (the paper: 0.70-0.95)")
-        ->check(CLI::Range(0.64, 0.97))
-        ->capture_default_str();
-    app.add_option("--seed", s.seed, "seed of the random packing")->capture_default_str();
-    app.add_option("--youngs-modulus", s.youngs_modulus, "E of the soft particles, Pa")->check(positive)->capture_default_str();
-    app.add_option("--poisson-ratio", s.poisson_ratio, "nu of all particles")->check(CLI::Range(0.0, 0.4999))->capture_default_str();
-    app.add_option("--yield-stress", s.yield_stress, "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")
-        ->check(CLI::Range(1.0, std::numeric_limits<double>::infinity()))
-        ->capture_default_str();
-    app.add_option("--mass-density", s.mass_density, "rho of all particles, kg/m^3")->check(positive)->capture_default_str();
-    app.add_option("--radius", s.radius, "particle radius R, m (monosize)")->check(CLI::Range(1e-9, 1.0))->capture_default_str();
-    app.add_option("--work-of-adhesion", s.work_of_adhesion, "w of soft-soft and soft-hard contacts, J/m^2 (0: no adhesion)")
-        ->check(CLI::Range(0.0, 1e4))
-        ->capture_default_str();
-    app.add_option("--hard-fraction", s.hard_fraction, "f2: solid volume fraction of hard elastic particles")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
-    app.add_option("--hard-youngs-modulus", s.hard_youngs_modulus, "E of the hard particles, Pa (0: 10 x --youngs-modulus)")
-        ->check(CLI::Range(0.0, 1e15))
-        ->capture_default_str();
-    app.add_option("--friction", s.friction, "Coulomb coefficient mu of every contact (0: no tangential force)")
-        ->check(CLI::Range(0.0, 10.0))
-        ->capture_default_str();
-    app.add_option("--strain-rate", s.strain_rate,
-                   "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales "
-                   "with rate x sqrt(mass scaling)")
-        ->check(positive)
-        ->capture_default_str();
-    app.add_option("--gas-rate-factor", s.gas_rate_factor, "the gas phase below --gas-density runs this much faster (1: off)")
-        ->check(CLI::Range(1.0, 1000.0))
-        ->capture_default_str();
-    app.add_option("--gas-density", s.gas_density, "relative density where the slow compaction starts")
-        ->check(CLI::Range(0.36, 0.62))
-        ->capture_default_str();
-    app.add_option("--final-rate-factor", s.final_rate_factor,
-                   "below P = 0.1 P0 the unloading slows in proportion to P down to this x --strain-rate, the rate of the "
-                   "tension (1: no slow-down)")
-        ->check(CLI::Range(1e-4, 1.0))
-        ->capture_default_str();
-    app.add_option("--mass-scaling", s.mass_scaling, "factor (>= 1) on every mass: dt grows as its square root")
-        ->check(CLI::Range(1.0, 1e12))
-        ->capture_default_str();
-    app.add_option("--damping", s.damping, "Cundall local damping coefficient")->check(CLI::Range(0.0, 0.99))->capture_default_str();
-    app.add_option("--time-step-safety", s.time_step_safety, "time step over the critical step (Gershgorin bound)")
-        ->check(CLI::Range(0.001, 1.0))
-        ->capture_default_str();
-    app.add_option("--skin", s.skin, "Verlet skin over the radius")->check(CLI::Range(0.0, 2.0))->capture_default_str();
-    app.add_option("--max-overlap-ratio", s.max_overlap_ratio, "h / min(r) at which the run stops as a runaway overlap")
-        ->check(CLI::Range(0.01, 1.0))
-        ->capture_default_str();
-    app.add_option("--max-steps", s.max_steps, "steps allowed per stage before the run stops with an error")
-        ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()))
-        ->capture_default_str();
-    app.add_option("--precision", s.precision,
-                   "scalar type of the simulation: double | float (float: only the full law, "
-                   "ElasticPlasticAdhesive<paper> + CoulombFriction, i.e. w > 0, mu > 0, plastic soft particles, "
-                   "--adhesion-model paper); observations and the summary are double either way")
-        ->check(CLI::IsMember({"double", "float"}))
-        ->capture_default_str();
-    app.add_option("--threads", s.threads, "threads of the force loop (OpenMP builds)")->check(CLI::Range(1, 1024))->capture_default_str();
-    app.add_option("--out", s.out, "output folder (created)")->capture_default_str();
-    app.add_option("--checkpoint-every", s.checkpoint_every, "steps between checkpoints (<out>/checkpoint.ckpt; 0: none)")
-        ->capture_default_str();
+        "contacts that unload locally during compaction feel w too (default: adhesion acts from D0 on, so one compacted state serves every w; docs/validation.md measures the difference)");
+    opt("--particles", s.particles, "number of particles")->check(CLI::Range(std::size_t{20}, std::size_t{2'000'000}));
+    opt("--initial-density", s.initial_density, "relative density of the random loose packing")->check(CLI::Range(0.05, 0.38));
+    opt("--relative-density", s.relative_density, "D0 reached by compaction (the paper: 0.70-0.95)")->check(CLI::Range(0.64, 0.97));
+    opt("--seed", s.seed, "seed of the random packing");
+    opt("--youngs-modulus", s.youngs_modulus, "E of the soft particles, Pa")->check(positive);
+    opt("--poisson-ratio", s.poisson_ratio, "nu of all particles")->check(CLI::Range(0.0, 0.4999));
+    opt("--yield-stress", s.yield_stress, "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")
+        ->check(CLI::Range(1.0, std::numeric_limits<double>::infinity()));
+    opt("--mass-density", s.mass_density, "rho of all particles, kg/m^3")->check(positive);
+    opt("--radius", s.radius, "particle radius R, m (monosize)")->check(CLI::Range(1e-9, 1.0));
+    opt("--work-of-adhesion", s.work_of_adhesion, "w of soft-soft and soft-hard contacts, J/m^2 (0: no adhesion)")
+        ->check(CLI::Range(0.0, 1e4));
+    opt("--hard-fraction", s.hard_fraction, "f2: solid volume fraction of hard elastic particles")->check(CLI::Range(0.0, 1.0));
+    opt("--hard-youngs-modulus", s.hard_youngs_modulus, "E of the hard particles, Pa (0: 10 x --youngs-modulus)")
+        ->check(CLI::Range(0.0, 1e15));
+    opt("--friction", s.friction, "Coulomb coefficient mu of every contact (0: no tangential force)")->check(CLI::Range(0.0, 10.0));
+    opt("--strain-rate", s.strain_rate,
+        "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales with rate x sqrt(mass scaling)")
+        ->check(positive);
+    opt("--gas-rate-factor", s.gas_rate_factor, "the gas phase below --gas-density runs this much faster (1: off)")
+        ->check(CLI::Range(1.0, 1000.0));
+    opt("--gas-density", s.gas_density, "relative density where the slow compaction starts")->check(CLI::Range(0.36, 0.62));
+    opt("--final-rate-factor", s.final_rate_factor,
+        "below P = 0.1 P0 the unloading slows in proportion to P down to this x --strain-rate, the rate of the tension (1: no slow-down)")
+        ->check(CLI::Range(1e-4, 1.0));
+    opt("--mass-scaling", s.mass_scaling, "factor (>= 1) on every mass: dt grows as its square root")->check(CLI::Range(1.0, 1e12));
+    opt("--damping", s.damping, "Cundall local damping coefficient")->check(CLI::Range(0.0, 0.99));
+    opt("--time-step-safety", s.time_step_safety, "time step over the critical step (Gershgorin bound)")
+        ->check(CLI::Range(0.001, 1.0));
+    opt("--skin", s.skin, "Verlet skin over the radius")->check(CLI::Range(0.0, 2.0));
+    opt("--max-overlap-ratio", s.max_overlap_ratio, "h / min(r) at which the run stops as a runaway overlap")
+        ->check(CLI::Range(0.01, 1.0));
+    opt("--max-steps", s.max_steps, "steps allowed per stage before the run stops with an error")
+        ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
+    opt("--precision", s.precision,
+        "scalar type of the simulation: double | float (float: only the full law, ElasticPlasticAdhesive<paper> + CoulombFriction, i.e. w > 0, mu > 0, plastic soft particles, --adhesion-model paper); observations and the summary are double either way")
+        ->check(CLI::IsMember({"double", "float"}));
+    opt("--threads", s.threads, "threads of the force loop (OpenMP builds)")->check(CLI::Range(1, 1024));
+    opt("--out", s.out, "output folder (created)");
+    opt("--checkpoint-every", s.checkpoint_every, "steps between checkpoints (<out>/checkpoint.ckpt; 0: none)");
     app.add_flag("--resume", s.resume, "continue the run in --out from its checkpoint (same scene required)");
-    app.add_option("--stop-after", s.stop_after,
-                   "stop with a checkpoint at the first checkpoint step at or after this one (needs --checkpoint-every); "
-                   "continue with --resume")
-        ->capture_default_str();
+    opt("--stop-after", s.stop_after,
+        "stop with a checkpoint at the first checkpoint step at or after this one (needs --checkpoint-every); continue with --resume");
     app.add_option("--save-compacted", s.save_compacted, "write the compacted state at D0 to this file (sweeps)");
     app.add_option("--from-compacted", s.from_compacted,
-                   "skip the compaction: start unloading from a --save-compacted file of the same scene (any w)");
-    app.add_option("--vtk-every", s.vtk_every, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)")
-        ->capture_default_str();
-    app.add_option("--observe-every", s.observe_every, "steps between history rows (0: 500 gas, 200 compaction, 20 after)")
-        ->capture_default_str();
+        "skip the compaction: start unloading from a --save-compacted file of the same scene (any w)");
+    opt("--vtk-every", s.vtk_every, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)");
+    opt("--observe-every", s.observe_every, "steps between history rows (0: 500 gas, 200 compaction, 20 after)");
     app.add_flag("--quiet", s.quiet, "no progress lines on stderr");
     app.add_flag("--no-plot", s.no_plot, "do not run the plot script");
-    app.add_option("--python", s.python, "python3 with matplotlib for the plots")->capture_default_str();
+    opt("--python", s.python, "python3 with matplotlib for the plots");
     app.add_option("--plot-script", s.plot_script, "plot_compact.py (default: beside the executable, else the source tree)");
 }
 
@@ -197,14 +160,11 @@ inline void add_scene_options(CLI::App& app, Scene& s) {
 inline void validate_scene(const Scene& s) {
     auto fail = [](const std::string& what) { throw powdem::invalid_parameter("powdem-compact: " + what); };
     if (s.hard_fraction >= 1 && !s.soft_is_elastic()) fail("hard-fraction = 1 leaves no soft particle; allowed [0, 1)");
-    if (s.gas_rate_factor != 1 && s.gas_density <= s.initial_density) {
-        fail("gas-density = " + std::to_string(s.gas_density) + " must be above initial-density = " +
-             std::to_string(s.initial_density));
-    }
-    if (s.relative_density <= s.gas_density) {
-        fail("relative-density = " + std::to_string(s.relative_density) + " must be above gas-density = " +
-             std::to_string(s.gas_density));
-    }
+    auto above = [&](const char* a, double va, const char* b, double vb) {
+        if (va <= vb) fail(std::string(a) + " = " + std::to_string(va) + " must be above " + b + " = " + std::to_string(vb));
+    };
+    if (s.gas_rate_factor != 1) above("gas-density", s.gas_density, "initial-density", s.initial_density);
+    above("relative-density", s.relative_density, "gas-density", s.gas_density);
     if (s.stop_after > 0 && s.checkpoint_every == 0) fail("stop-after needs checkpoint-every > 0");
     if (s.resume && !s.from_compacted.empty()) fail("resume and from-compacted exclude each other");
     if (s.precision == "float") {
@@ -214,10 +174,8 @@ inline void validate_scene(const Scene& s) {
                           : s.friction == 0                ? "friction = 0 (no tangential force)"
                           : s.adhesion_model != "paper"    ? "adhesion-model = displacement-consistent"
                                                            : nullptr;
-        if (why) {
-            fail(std::string("precision = float is built only for the full law (ElasticPlasticAdhesive<paper> + "
-                             "CoulombFriction); this scene has ") + why + ": use precision = double");
-        }
+        if (why) fail(std::string("precision = float is built only for the full law (ElasticPlasticAdhesive<paper> + CoulombFriction); "
+                                  "this scene has ") + why + ": use precision = double");
     }
     (void)powdem::validate(s.soft_material());
 }
@@ -255,11 +213,9 @@ inline nlohmann::ordered_json physics_inputs(const Scene& s) {
 
 // Names the first field where two input records differ.
 inline std::string first_difference(const nlohmann::ordered_json& expected, const nlohmann::ordered_json& found) {
-    for (auto it = expected.begin(); it != expected.end(); ++it) {
-        if (!found.contains(it.key())) return it.key() + " (missing in the file)";
-        if (found[it.key()] != it.value()) {
-            return it.key() + " (file: " + found[it.key()].dump() + ", this run: " + it.value().dump() + ")";
-        }
+    for (const auto& [key, value] : expected.items()) {
+        if (!found.contains(key)) return key + " (missing in the file)";
+        if (found[key] != value) return key + " (file: " + found[key].dump() + ", this run: " + value.dump() + ")";
     }
     return {};
 }
