@@ -1,5 +1,6 @@
 #pragma once
-// ParaView snapshots (--vtk-every): legacy-format ASCII VTK POLYDATA, two files per snapshot.
+/// \file
+/// ParaView snapshots: legacy-format ASCII VTK POLYDATA, two files per snapshot.
 //   particles_<step>.vtk: one vertex per particle; point data radius, species, velocity
 //                         (fluctuation about the affine field), coordination, force.
 //   contacts_<step>.vtk:  one line per touching contact from the first centre to the minimum image
@@ -13,14 +14,18 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "powdem/contact/normal_response.hpp"
 
-namespace powdem_compact {
+namespace powdem {
 
+/// Writes dir/particles_<step>.vtk and dir/contacts_<step>.vtk (step: 12 digits) of sim (a
+/// Simulation: particles(), for_each_contact()); creates dir. `title` heads line 2 of each file.
+/// Throws std::runtime_error if a file cannot be written.
 template <class Sim>
-void write_vtk(const std::filesystem::path& dir, const Sim& sim) {
+void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const std::string& title = "powdem") {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
@@ -50,7 +55,7 @@ void write_vtk(const std::filesystem::path& dir, const Sim& sim) {
         std::ofstream out(file);
         if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
         out.precision(9);
-        out << "# vtk DataFile Version 3.0\npowdem-compact step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
+        out << "# vtk DataFile Version 3.0\n" << title << " step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
         return std::pair{std::move(out), file};
     };
     {
@@ -89,4 +94,4 @@ void write_vtk(const std::filesystem::path& dir, const Sim& sim) {
     }
 }
 
-}  // namespace powdem_compact
+}  // namespace powdem
