@@ -1,5 +1,6 @@
 #pragma once
-// The particle store: structure of arrays, one entry per sphere.
+/// @file
+/// The particle store: structure of arrays, one entry per sphere.
 
 #include <cstddef>
 #include <cstdint>
@@ -13,23 +14,26 @@
 
 namespace powdem {
 
-// Velocities are fluctuations about the affine field of the deforming cell: the velocity of
-// particle i in the laboratory is velocity[i] + L position[i]. Masses include the mass scaling.
+/// The spheres of a run. Velocities are fluctuations about the affine field of the deforming cell:
+/// the velocity of particle i in the laboratory is velocity[i] + L position[i]. Masses include
+/// the mass scaling.
 template <Real T>
 struct Particles {
-    std::vector<Vector3<T>> position;
-    std::vector<Vector3<T>> velocity;
-    std::vector<Vector3<T>> force;
-    std::vector<T> radius;
-    std::vector<T> mass;
-    std::vector<std::uint32_t> species;
-    // Rotational state, sized only when a simulation integrates rotations (empty otherwise, so a
-    // scene without rotation stores nothing for it).
+    std::vector<Vector3<T>> position;  ///< m
+    std::vector<Vector3<T>> velocity;  ///< m/s, fluctuating
+    std::vector<Vector3<T>> force;     ///< N, of the last force evaluation
+    std::vector<T> radius;             ///< m
+    std::vector<T> mass;               ///< kg, scaled
+    std::vector<std::uint32_t> species;  ///< index into the species table
+    /// Rotational state, sized only when a simulation integrates rotations (empty otherwise, so a
+    /// scene without rotation stores nothing for it): rad/s.
     std::vector<Vector3<T>> angular_velocity;
-    std::vector<Vector3<T>> torque;
+    std::vector<Vector3<T>> torque;    ///< N m, with rotations only
 
+    /// Number of spheres.
     [[nodiscard]] std::size_t size() const noexcept { return position.size(); }
 
+    /// Reserves room for n spheres (translational arrays).
     void reserve(std::size_t n) {
         position.reserve(n);
         velocity.reserve(n);
@@ -39,7 +43,7 @@ struct Particles {
         species.reserve(n);
     }
 
-    // Adds a sphere at rest. Radius and mass are validated here, once, not in force loops.
+    /// Adds a sphere at rest. Radius and mass are validated here, once, not in force loops.
     void add(const Vector3<T>& x, T r, T m, std::uint32_t s) {
         if (!x.allFinite()) throw invalid_parameter("powdem: position of particle " + std::to_string(size()) + " is not finite");
         position.push_back(x);
@@ -50,22 +54,25 @@ struct Particles {
         species.push_back(s);
     }
 
+    /// Sum of the sphere volumes (m^3).
     [[nodiscard]] T solid_volume() const noexcept {
         T v = T(0);
         for (const T r : radius) v += r * r * r;
         return T(4) / T(3) * std::numbers::pi_v<T> * v;
     }
 
+    /// Sizes the rotational state (at rest).
     void enable_rotations() {
         angular_velocity.assign(size(), Vector3<T>::Zero());
         torque.assign(size(), Vector3<T>::Zero());
     }
+    /// True when the rotational state is sized.
     [[nodiscard]] bool has_rotations() const noexcept { return !angular_velocity.empty(); }
 
-    // Solid sphere: I = (2/5) m r^2 (with the scaled mass).
+    /// Solid sphere: I = (2/5) m r^2 (with the scaled mass).
     [[nodiscard]] T moment_of_inertia(std::size_t i) const noexcept { return T(0.4) * mass[i] * radius[i] * radius[i]; }
 
-    // (1/2) sum m |v|^2 of the fluctuating velocities (+ (1/2) I |w|^2 with rotations), scaled masses.
+    /// (1/2) sum m |v|^2 of the fluctuating velocities (+ (1/2) I |w|^2 with rotations), scaled masses.
     [[nodiscard]] T kinetic_energy() const noexcept {
         T e = T(0);
         for (std::size_t i = 0; i < size(); ++i) e += mass[i] * velocity[i].squaredNorm();
