@@ -119,32 +119,36 @@ TEST_CASE("A type missing a required member fails the part of SimulationContactM
 
 TEST_CASE("A user's minimal model (no lane kernel, no hook) runs and keeps its energy", "[simulation]") {
     using namespace powdem_sim_test;
-    // Two lattice neighbours pressed together by 1 % of the radius, undamped: the linear spring
-    // oscillates and velocity Verlet keeps the energy to O(dt^2).
+    // A row of spheres 1 % of the radius apart; the first is sent at 1 m/s into its neighbour and
+    // the collisions run down the periodic row and around. Undamped linear springs: velocity
+    // Verlet keeps the energy to O(dt^2) through every collision.
     const double r = 1e-3;
-    Lattice l = simple_cubic(3, 2 * r * 0.99, r);
+    Lattice l = simple_cubic(3, 2 * r * 1.01, r);
     SimulationSettings<double> settings;
     settings.time_step_safety = 0.05;
     Simulation<LinearSpring, NoDamping<double>> sim(LinearSpring{}, SpeciesTable<double>({soft_elastic()}), l.cell,
                                                     l.positions, l.radii, l.species, NoDamping<double>{}, settings);
-    sim.set_velocity(0, Vector3<double>(1e-3, 0, 0));
+    sim.set_velocity(0, Vector3<double>(0, 0, 1.0));
     auto energy = [&] {
         double e = sim.kinetic_energy();
         sim.for_each_contact([&](const auto& c) { e += 0.5 * 1e3 * c.overlap * c.overlap; });
         return e;
     };
     const double e0 = energy();
-    const double kinetic0 = sim.kinetic_energy();
     double worst = 0.0;
+    int steps_in_contact = 0;
     for (int s = 0; s < 2000; ++s) {
         sim.step();
         worst = std::max(worst, std::abs(energy() - e0));
+        steps_in_contact += static_cast<int>(sim.contacts_in_touch() > 0);
     }
-    INFO("largest energy error " << worst << " J of an oscillation energy " << kinetic0 << " J");
-    // Verlet's shadow energy oscillates by ~(omega dt)^2 / 8 of the oscillation energy; dt is 1/20
-    // of a critical step 2 / omega_max (a bound below the true one), so omega dt <= 0.1: <= 1.3e-3.
-    REQUIRE(worst < 1e-2 * kinetic0);
-    REQUIRE(sim.contacts_in_touch() == 81);  // 27 spheres x 3 lattice neighbours, all still pressed
+    INFO("largest energy error " << worst << " J of " << e0 << " J; steps in contact " << steps_in_contact);
+    REQUIRE(steps_in_contact > 100);  // the law was exercised: several collisions of ~60 steps each
+    // Verlet's energy error through a linear contact is ~(omega dt)^2 / 8 of the collision energy;
+    // dt is 1/20 of half the two-body critical step 2 / omega (the engine's first-contact cap), so
+    // omega dt = 0.05 and the error ~3e-4 per contact (7e-4 measured, with two at once): 1e-2
+    // leaves room and still fails for a wrong force or a missed contact.
+    REQUIRE(worst < 1e-2 * e0);
     // replace_species without the hook: histories are kept (empty here), masses follow the table.
     Material<double> denser = soft_elastic();
     denser.mass_density *= 2;

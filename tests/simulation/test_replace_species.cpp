@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -114,12 +115,18 @@ void require_same_run(Sim& a, Sim& b) {
     REQUIRE(sa.contacts_in_touch == sb.contacts_in_touch);
 }
 
+std::size_t contacts_in_tension(const Sim& sim) {
+    std::size_t n = 0;
+    sim.for_each_contact([&](const auto& c) { n += static_cast<std::size_t>(c.force.normal.force < 0.0); });
+    return n;
+}
+
 }  // namespace
 
 TEST_CASE("replace_species equals a restart through a state with the new table, to the bit", "[simulation]") {
     for (const bool reorder : {false, true}) {
         INFO("reorder_particles = " << reorder);
-        Sim sim = compacted_then_unloading(reorder, 200);
+        Sim sim = compacted_then_unloading(reorder, 20);
         Sim old_way_source = sim;  // the same run, taken the old way
 
         // The switch has something to act on: contacts on an unloading branch.
@@ -134,15 +141,21 @@ TEST_CASE("replace_species equals a restart through a state with the new table, 
         Sim old_way = replaced_through_state(old_way_source, table(true), reorder);
         REQUIRE(sim.species().material(0).work_of_adhesion == fig3_material<double>().work_of_adhesion);
 
-        // Adhesion now acts: necks form and break while the packing expands.
-        sim.advance(1500);
-        old_way.advance(1500);
+        // Adhesion now acts while the packing expands: contacts go into tension, which without
+        // adhesion (the run not switched) none can.
+        Sim not_switched = old_way_source;
+        std::size_t most_in_tension = 0, most_in_tension_without = 0;
+        for (int chunk = 0; chunk < 150; ++chunk) {
+            sim.advance(10);
+            old_way.advance(10);
+            not_switched.advance(10);
+            most_in_tension = std::max(most_in_tension, contacts_in_tension(sim));
+            most_in_tension_without = std::max(most_in_tension_without, contacts_in_tension(not_switched));
+        }
         require_same_run(sim, old_way);
-
-        std::size_t adhesive = 0;
-        sim.for_each_contact([&](const auto& c) { adhesive += static_cast<std::size_t>(c.force.normal.force < 0.0); });
-        INFO("contacts in tension after the switch: " << adhesive);
-        REQUIRE(adhesive > 0);  // the new w is in use, not just stored
+        INFO("most contacts in tension after the switch: " << most_in_tension << ", without it: " << most_in_tension_without);
+        REQUIRE(most_in_tension > 0);  // the new w is in use, not just stored
+        REQUIRE(most_in_tension_without == 0);
     }
 }
 

@@ -67,7 +67,8 @@ public:
     using T = scalar_type;                                ///< short for scalar_type
     using history_type = typename Model::history_type;    ///< per-contact memory of the model
     using damping_type = D;                               ///< the damping policy
-    using State = SimulationState<T, history_type>;       ///< what capture_state returns (io/checkpoint.hpp)
+    /// What capture_state returns (io/checkpoint.hpp), a type of its own: its name names the assembly.
+    struct State : SimulationState<T, history_type> {};
 
     /// Builds the run: masses from the species densities times settings.mass_scaling, the
     /// neighbour list, the first forces and time step. Throws invalid_parameter for bad inputs.
@@ -79,9 +80,8 @@ public:
           list_(settings_.skin_ratio * mean_radius(radii), max_interaction_range(model_, species_)),
           particles_(make_particles(species_, cell_, positions, radii, species_of, settings_.mass_scaling)) {
         if constexpr (Rotations) particles_.enable_rotations();
-        cell_.require_cutoff(T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() +
-                                 max_interaction_range(model_, species_),
-                             "largest interaction distance");
+        const T largest_distance = T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() + list_.interaction_range();
+        cell_.require_cutoff(largest_distance, "largest interaction distance");
         require_reorderable_history<history_type>(settings_.reorder_particles);
         reset_original_index();
         uniform_.detect(species_, particles_);
@@ -229,9 +229,9 @@ public:
     /// restore) continues exactly as this one does.
     [[nodiscard]] State capture_state() {
         update_neighbours(true);
-        State s{particles_, cell_.matrix(), velocity_gradient_, step_, time_, time_step_, energy_.external_work(),
-                energy_.initial_energy(), collect_pairs(list_), {}, stress_.virial(), touching_, critical_time_step_,
-                energy_.floor()};
+        State s{{particles_, cell_.matrix(), velocity_gradient_, step_, time_, time_step_, energy_.external_work(),
+                 energy_.initial_energy(), collect_pairs(list_), {}, stress_.virial(), touching_, critical_time_step_,
+                 energy_.floor()}};
         s.histories.reserve(s.pairs.size());
         for (std::size_t p = 0; p < s.pairs.size(); ++p) s.histories.push_back(store_[p]);
         return s;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Everything that defines the state of a Simulation, for checkpoints and restarts
-/// (io/checkpoint.hpp). Simulation<Model, Damping, Rotations>::State is SimulationState<T, history>.
+/// (io/checkpoint.hpp). Simulation<Model, D, Rotations>::State derives from SimulationState<T, history>
+/// and adds nothing but its name.
 
 #include <cstddef>
 #include <cstdint>
