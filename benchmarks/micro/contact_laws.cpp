@@ -1,5 +1,5 @@
 // Micro-benchmarks of powdem's contact laws: the cost of one force evaluation, per law and, for the
-// chained law ElasticPlasticAdhesive, per regime (model.md sections 2-4).
+// chained law ElasticPlasticAdhesive, per regime (docs/theory.md sections 2-4).
 //
 // Built by benchmarks/CMakeLists.txt (folder convention) as powdem_micro_bench. Run e.g.
 //   <build>/bin/powdem_micro_bench --benchmark_min_time=0.05
@@ -14,7 +14,7 @@
 //     dispatch is not compiled away. BM_loop_overhead measures exactly this bookkeeping alone;
 //   - before timing, every benchmark checks that each of its 64 overlaps lands on the intended
 //     branch (SkipWithError otherwise).
-// All contacts are the paper's Fig. 3 pair (model.md section 8): R = 150 um, E = 120 GPa,
+// All contacts are the paper's Fig. 3 pair (docs/theory.md section 8): R = 150 um, E = 120 GPa,
 // nu = 0.34, Sigma = 400 MPa, w = 0.5 J/m^2, h0/R = 0.15 (c = 4.7e-4).
 
 #include <array>

@@ -1,4 +1,4 @@
-# examples/powdem_compact: the powdem-compact tool (model.md section 8: isostatic and closed-die
+# examples/powdem_compact: the powdem-compact tool (docs/theory.md section 8: isostatic and closed-die
 # compaction, unloading, tension, composites), its plot script and the sweep runner (sweep.py).
 #
 # Standalone, against an installed powdem:

@@ -106,7 +106,7 @@ void dispatch_normal(const Scene& s, Tangential t, const std::string& tangential
                  "Eq. 9-13) + " + tangential_name);
     } else {
         run_with(s, ElasticPlasticAdhesive<double, AdhesionModel::displacement_consistent>{}, t,
-                 "ElasticPlasticAdhesive<displacement_consistent> (model.md section 3 (i)) + " + tangential_name);
+                 "ElasticPlasticAdhesive<displacement_consistent> (docs/theory.md section 3 (i)) + " + tangential_name);
     }
 }
 

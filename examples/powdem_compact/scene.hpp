@@ -22,7 +22,7 @@ struct Scene {
     // ---- experiment --------------------------------------------------------------------------
     std::string experiment = "isostatic";       // isostatic | closed-die
     std::string unloading = "proportional";     // closed die: proportional (Eq. 22) | non-proportional (Eq. 23)
-    std::string adhesion_model = "paper";       // paper | displacement-consistent (model.md section 3 (i))
+    std::string adhesion_model = "paper";       // paper | displacement-consistent (docs/theory.md section 3 (i))
     // Off: the compaction runs without adhesion (the premise that lets one compaction serve every
     // w; see experiment.hpp). On: contacts unloading locally during compaction feel w too.
     bool adhesion_during_compaction = false;
@@ -53,7 +53,7 @@ struct Scene {
     // The library's default stop is h / r = 0.5. The paper's compacts go to D0 = 0.95, where the
     // mean overlap of Eq. 16 is 0.25 R and the axial contacts of a closed die reach twice the mean
     // (D0 = 0.85 closed die stopped at 0.5): the tool allows 0.8 (the model is doubtful there
-    // anyway, model.md section 8, and the summary says so through D0).
+    // anyway, docs/theory.md section 8, and the summary says so through D0).
     double max_overlap_ratio = 0.8;
     std::uint64_t max_steps = 50'000'000;       // per stage
     // Scalar type of the simulation (laws, particles, cell): float is instantiated for the full law
@@ -82,7 +82,7 @@ struct Scene {
         return {youngs_modulus, poisson_ratio, yield_stress, mass_density, work_of_adhesion};
     }
     // Hard particles: elastic (no yield), same nu and density, no adhesion of their own (the
-    // species table gives soft-hard pairs the soft w and hard-hard pairs none, model.md section 8.3).
+    // species table gives soft-hard pairs the soft w and hard-hard pairs none, docs/theory.md section 8.3).
     [[nodiscard]] powdem::Material<double> hard_material() const {
         return {hard_modulus(), poisson_ratio, std::numeric_limits<double>::infinity(), mass_density, 0.0};
     }
@@ -98,7 +98,7 @@ inline void add_scene_options(CLI::App& app, Scene& s) {
     opt("--unloading", s.unloading,
         "closed die: proportional (Eq. 22) | non-proportional (Eq. 23); isostatic unloading is always isostatic")
         ->check(CLI::IsMember({"proportional", "non-proportional"}));
-    opt("--adhesion-model", s.adhesion_model, "paper (Eq. 9-13 as published) | displacement-consistent (model.md section 3 (i))")
+    opt("--adhesion-model", s.adhesion_model, "paper (Eq. 9-13 as published) | displacement-consistent (docs/theory.md section 3 (i))")
         ->check(CLI::IsMember({"paper", "displacement-consistent"}));
     app.add_flag("--adhesion-during-compaction", s.adhesion_during_compaction,
         "contacts that unload locally during compaction feel w too (default: adhesion acts from D0 on, so one compacted state serves every w; docs/validation.md measures the difference)");

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""powdem-sweep: the paper's parameter sweeps with powdem-compact (model.md section 8).
+"""powdem-sweep: the paper's parameter sweeps with powdem-compact (docs/theory.md section 8).
 
     powdem-sweep plan    --exe build/bin/powdem-compact --out sweep   # writes the job lists only
     powdem-sweep run     --exe build/bin/powdem-compact --out sweep   # plan, GNU parallel, collect, plot

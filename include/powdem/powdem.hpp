@@ -1,5 +1,5 @@
 #pragma once
-// Umbrella header: everything public in powdem, layer by layer (architecture.md).
+// Umbrella header: everything public in powdem, layer by layer (docs/architecture.md).
 
 #include "powdem/core/error.hpp"
 #include "powdem/core/parallel.hpp"

@@ -1,4 +1,4 @@
-// CoulombFriction (Eq. 14, model.md section 4): the sticking spring T = -k_t xi, the Coulomb bound
+// CoulombFriction (Eq. 14, docs/theory.md section 4): the sticking spring T = -k_t xi, the Coulomb bound
 // under random loading including tensile N (both TensileSliding rules), the spring kept in the
 // contact plane as the normal turns, its reset out of contact, the sliding direction, and the
 // validation of its parameters.

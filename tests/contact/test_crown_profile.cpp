@@ -1,4 +1,4 @@
-// The crown profile u(r, a) of a receded contact (Eq. 7-8, model.md section 3), checked against an
+// The crown profile u(r, a) of a receded contact (Eq. 7-8, docs/theory.md section 3), checked against an
 // independent Boussinesq quadrature of the receded pressure, Johnson's uniform-pressure solution,
 // Eq. 10, the crown height of Eq. 6, the far-field point load, and its continuity at r = a and
 // across r = a0 (where the library switches to the reciprocal-modulus transformation).
@@ -34,7 +34,7 @@ void report(const std::string& line) {
     if (std::getenv("POWDEM_TEST_REPORT")) WARN(line);
 }
 
-// The Fig. 3 contact's p0, a0, E (model.md section 8); w plays no part in the profile.
+// The Fig. 3 contact's p0, a0, E (docs/theory.md section 8); w plays no part in the profile.
 template <class T>
 ElasticUnloading<T> fig3_contact() {
     return ElasticUnloading<T>(T(1.2e9), T(69.471217061456466e-6), T(67.842605156037992e9), T(0.5));

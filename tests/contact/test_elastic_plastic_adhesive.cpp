@@ -1,4 +1,4 @@
-// ElasticPlasticAdhesive, the chained normal law of one soft contact (model.md sections 2-3),
+// ElasticPlasticAdhesive, the chained normal law of one soft contact (docs/theory.md sections 2-3),
 // followed through a whole life on the paper's Fig. 3 pair (E = 120 GPa, nu = 0.34,
 // Sigma = 400 MPa, R = 150 um both, w = 0.5 J/m^2, h0/R = 0.15) and compared with an independent
 // long-double restatement of the model that shares no code with the library. Then its energy
@@ -70,7 +70,7 @@ std::string w_label(T w) {
     return buffer;
 }
 
-// model.md sections 1-3 restated in long double from the material constants: two identical
+// docs/theory.md sections 1-3 restated in long double from the material constants: two identical
 // spheres of radius R (Eq. 1: r = R/2; Eq. 2: E_pq = E / (2 (1 - nu^2)); Eq. 3), Hertz, Eq. 4-5,
 // h_y, Eq. 6, Eq. 10 and its inverse, Eq. 11, and the displacement-consistent recovery of
 // section 3 (i).
@@ -226,7 +226,7 @@ ElasticPlasticHistory<T> loaded_to(const L& law, const PairProperties<T>& pair, 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// Loading (model.md section 2)
+// Loading (docs/theory.md section 2)
 
 TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: elastic loading is Hertz below h_y", "[contact][elastic_plastic_adhesive]",
                    float, double) {
@@ -320,7 +320,7 @@ TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: plastic loading is 6 pi c2 Sigma r h
 }
 
 // ---------------------------------------------------------------------------------------------
-// Unloading (model.md section 3)
+// Unloading (docs/theory.md section 3)
 
 TEMPLATE_TEST_CASE("ElasticPlasticAdhesive: at the onset of unloading the force drops by the adhesion term",
                    "[contact][elastic_plastic_adhesive]", float, double) {

@@ -1,4 +1,4 @@
-// Loading of a contact (model.md section 2): Hertz and Storåkers' plastic similarity (Eq. 4-5),
+// Loading of a contact (docs/theory.md section 2): Hertz and Storåkers' plastic similarity (Eq. 4-5),
 // the switch at h_y and its force continuity, checked against closed forms, numerical
 // derivatives and an independent bisection for the crossing.
 //
@@ -205,7 +205,7 @@ TEMPLATE_TEST_CASE("Loading switches from Hertz to plastic at h_y, where the for
         }
     }
 
-    SECTION("the contact radius is NOT continuous at h_y: it jumps by sqrt(2 c2) (model.md section 2)") {
+    SECTION("the contact radius is NOT continuous at h_y: it jumps by sqrt(2 c2) (docs/theory.md section 2)") {
         // Hertz a^2 = r h, similarity a^2 = 2 c2 r h: the model switches the force continuously
         // but not the radius. Documented here so that nobody mistakes it for a bug.
         const T a_hertz = Hertz<T>::contact_radius(hy, pair);

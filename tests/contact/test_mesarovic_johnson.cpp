@@ -1,4 +1,4 @@
-// Mesarovic-Johnson elastic unloading with adhesion (model.md section 3: Eq. 6, 9-13, 20 and the
+// Mesarovic-Johnson elastic unloading with adhesion (docs/theory.md section 3: Eq. 6, 9-13, 20 and the
 // displacement-consistent variant), checked against closed forms, an independent quadrature of the
 // receded pressure, an independent series for asin(x) - x sqrt(1-x^2), numerical derivatives and
 // the small-c asymptotics derived below.
@@ -46,7 +46,7 @@ T rel_diff(T got, T expected) {
 
 using powdem_test::segment_reference;
 
-// The Fig. 3 contact (model.md section 8): R = 150 um, E = 120 GPa, nu = 0.34, Sigma = 400 MPa,
+// The Fig. 3 contact (docs/theory.md section 8): R = 150 um, E = 120 GPa, nu = 0.34, Sigma = 400 MPa,
 // w = 0.5 J/m^2, loaded plastically to h0 / R = 0.15.
 template <class T>
 struct Fig3 {

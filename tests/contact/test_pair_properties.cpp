@@ -1,4 +1,4 @@
-// Pair properties (Eq. 1-3), the species mixing table (model.md section 1) and every
+// Pair properties (Eq. 1-3), the species mixing table (docs/theory.md section 1) and every
 // bad-parameter case of the contact building blocks: each one throws powdem::invalid_parameter
 // whose message names the parameter, its value and the allowed range.
 

@@ -57,7 +57,7 @@ inline Matrix3<double> elongated_shape(double aspect) {
 }
 
 // n spheres with radii uniform in [r_min, r_max] at uniformly random positions (overlaps of any
-// depth at high density), in a cell of the given shape sized to relative density D (model.md
+// depth at high density), in a cell of the given shape sized to relative density D (docs/theory.md
 // section 6: solid volume over cell volume).
 template <class T>
 Scene<T> random_scene(std::string name, std::uint32_t seed, std::size_t n, double density, double r_min,

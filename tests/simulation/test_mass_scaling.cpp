@@ -1,4 +1,4 @@
-// Mass upscaling (model.md section 6): at a small enough inertial number the compaction result
+// Mass upscaling (docs/theory.md section 6): at a small enough inertial number the compaction result
 // does not depend on the upscaling factor. Powder of the paper's Fig. 3 material, plastic contacts
 // with adhesion, Coulomb friction 0.1, local damping 0.3, 125 spheres, isostatic compaction.
 
@@ -155,7 +155,7 @@ TEST_CASE("Mass upscaling by 4x leaves the compaction pressure unchanged at I ~ 
 
 TEST_CASE("Below I ~ 5e-4 the paper's onset drop chatters, and the unbalanced-force ratio exposes it",
           "[simulation][mass-scaling][validation]") {
-    // A property of the paper's law (model.md section 3: loading neglects adhesion, so Eq. 11
+    // A property of the paper's law (docs/theory.md section 3: loading neglects adhesion, so Eq. 11
     // drops the load by 2 sqrt(2 pi w E) a0^(3/2), ~6 % of N0 here, at the onset of unloading),
     // not of the engine: the displacement-consistent test below passes the same comparison.
     // When the overlap grows by less per step than the particles jitter, a plastic contact at

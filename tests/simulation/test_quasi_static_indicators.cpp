@@ -1,4 +1,4 @@
-// Quasi-static indicators (model.md section 6) and the contact statistics they use, on states
+// Quasi-static indicators (docs/theory.md section 6) and the contact statistics they use, on states
 // whose values are known by hand.
 
 #include <catch2/catch.hpp>

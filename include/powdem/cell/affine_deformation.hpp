@@ -1,5 +1,5 @@
 #pragma once
-// Homogeneous deformation of the periodic cell by an imposed velocity gradient L (model.md
+// Homogeneous deformation of the periodic cell by an imposed velocity gradient L (docs/theory.md
 // section 6: the loading paths strain the cell; diagonal L for isostatic and closed-die paths,
 // off-diagonal for simple shear), and the affine motion of particles that goes with it.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The triply periodic parallelepiped of model.md section 6: cell matrix, fractional coordinates,
+// The triply periodic parallelepiped of docs/theory.md section 6: cell matrix, fractional coordinates,
 // wrapping, minimum image and the cutoff a cell can host.
 //
 // Notation. H is the 3x3 cell matrix whose columns a_0, a_1, a_2 are the edge vectors; the

@@ -39,7 +39,7 @@ inline constexpr bool parallel_available = false;
 
 // Calls body(block, begin, end) for every block of [0, n), blocks statically shared among
 // `threads` threads (1: serially, no OpenMP region). body must not throw: an exception cannot
-// leave an OpenMP region, so hot loops record a status instead (style.md).
+// leave an OpenMP region, so hot loops record a status instead (docs/style.md).
 template <class Body>
 void parallel_blocks(std::size_t n, std::size_t block_size, int threads, Body&& body) noexcept {
     const std::size_t blocks = block_count(n, block_size);

@@ -3,7 +3,7 @@
 //
 // Storage. One contiguous std::vector<History>: history p belongs to pair entry p of the list
 // (for_each_pair_entry passes p), i.e. to the pair (i, j), i < j, with particle i first: a history
-// that holds a vector in the i -> j orientation (the tangential spring of model.md section 4)
+// that holds a vector in the i -> j orientation (the tangential spring of docs/theory.md section 4)
 // holds it for the normal pointing from i to j. History must be trivially copyable (carried by
 // plain copies, restartable byte-for-byte) and default constructible. Eigen vectors are not
 // trivially copyable: store std::array<T, 3> in a history. An empty History (NoHistory) stores
@@ -19,7 +19,7 @@
 // step, so a pair that still interacts is never dropped, provided interaction_range covers every
 // distance at which a law acts or needs its memory. A law whose history must outlive geometric
 // contact (an adhesive neck stretched until it snaps, a plastic contact that must remember h0 for
-// re-contact, model.md section 3) must declare that reach as its interaction range. To catch a
+// re-contact, docs/theory.md section 3) must declare that reach as its interaction range. To catch a
 // range that is too short, sync() counts dropped_active: histories that were active (see
 // history_is_active) when their pair left the list. A driver should treat a non-zero count as an
 // error or at least report it.

@@ -5,9 +5,9 @@
 // r_ij = minimum_image(x_j - x_i) satisfies
 //     |r_ij| <= r_i + r_j + interaction_range + skin,
 // where interaction_range is the largest surface gap at which any contact law still acts (0 for
-// the laws of model.md sections 2-4, positive for cohesive laws and for laws whose history must
+// the laws of docs/theory.md sections 2-4, positive for cohesive laws and for laws whose history must
 // outlive geometric contact, see contact_store.hpp). Overlap is not special: a pair at h/R = 0.25
-// (model.md section 7, D = 0.95) is simply a short distance.
+// (docs/theory.md section 7, D = 0.95) is simply a short distance.
 //
 // Layout (CSR): pair entries are numbered p = 0 .. num_pairs()-1. Row i holds the entries
 // offsets()[i] .. offsets()[i+1]-1, and neighbours()[p] is the second particle j of entry p.

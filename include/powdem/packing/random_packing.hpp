@@ -1,5 +1,5 @@
 #pragma once
-// Random loose packings in a periodic cube (model.md section 6): random sequential addition of
+// Random loose packings in a periodic cube (docs/theory.md section 6): random sequential addition of
 // non-overlapping spheres at a prescribed relative density, monosize or polydisperse, with
 // species assigned by solid-volume fraction, reproducible from a seed. Denser states are reached
 // by compacting such a packing (the simulation's job), as the paper does.

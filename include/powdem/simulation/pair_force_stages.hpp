@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The stages of the pair loop over a lane of ContactLanes<T>::width listed pairs (architecture.md
+/// The stages of the pair loop over a lane of ContactLanes<T>::width listed pairs (docs/architecture.md
 /// "One time step, as data flows"): (1) branch vectors, radii and relative velocities, gathered per
 /// entry; (2) the unit normal and overlap of all lanes at once; (3) the law, all lanes at once
 /// where the model has a lane kernel, else entry by entry; (4) the force on the first particle,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The ready-made assembly of powdem's policies (architecture.md "One time step, as data flows"):
+/// The ready-made assembly of powdem's policies (docs/architecture.md "One time step, as data flows"):
 /// particles in a deforming periodic cell, a Verlet half list with contact histories kept beside
 /// it, any SimulationContactModel, explicit velocity Verlet (integrate/) with mass upscaling and a
 /// Damping policy, the Love-Weber stress, and the failure checks. Loading paths drive it from
