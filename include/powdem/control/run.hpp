@@ -95,11 +95,12 @@ void require_resolvable_increment(const Sim& sim, const Matrix3<typename Sim::sc
     const double increment = double(l.cwiseAbs().maxCoeff()) * double(sim.time_step());
     const double floor = 10 * double(std::numeric_limits<T>::epsilon());
     if (increment > 0 && increment < floor) {
+        const std::string name(stage);  // an unnamed stage (run()) has an empty, possibly null, view
         char message[320];
         std::snprintf(message, sizeof message,
-                      "powdem: stage '%.*s': the strain increment per step |L| dt = %.3g is below 10 x the epsilon of "
+                      "powdem: stage '%s': the strain increment per step |L| dt = %.3g is below 10 x the epsilon of "
                       "the simulation's %s (%.3g): the cell would deform at the wrong rate or not at all",
-                      int(stage.size()), stage.data(), increment, sizeof(T) == sizeof(float) ? "float" : "scalar type", floor);
+                      name.c_str(), increment, sizeof(T) == sizeof(float) ? "float" : "scalar type", floor);
         throw UnresolvableStrainIncrement(message);
     }
 }
