@@ -3,6 +3,7 @@
 
 #include "powdem/core/error.hpp"
 #include "powdem/core/parallel.hpp"
+#include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/core/version.hpp"
 
@@ -66,8 +67,10 @@
 #include "powdem/packing/random_packing.hpp"
 
 #include "powdem/io/checkpoint.hpp"
+#include "powdem/io/checkpoint_sections.hpp"
 #include "powdem/io/history_csv.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 
 #include "powdem/simulation/simulation.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
+#include "powdem/simulation/simulation_fingerprint.hpp"

@@ -134,6 +134,7 @@ void require_same_state(const St& a, const St& b) {
         REQUIRE(same_bits(a.critical_time_step, b.critical_time_step));
         REQUIRE(same_bits(a.energy_floor, b.energy_floor));
     }
+    if constexpr (CheckpointStateWithParameters<St>) REQUIRE(a.parameters == b.parameters);
     REQUIRE(a.pairs == b.pairs);
     REQUIRE(a.histories.size() == b.histories.size());
     for (std::size_t p = 0; p < a.histories.size(); ++p) {
@@ -221,15 +222,22 @@ void reseal(std::string& bytes) {
     std::memcpy(bytes.data() + at, &sum, 8);
 }
 
-// Byte offset of the particle count: prelude 33, five u32, then the two type names.
+// Byte offset of the particle count: prelude 33, five u32, the two type names, then the
+// parameter block (a count, that many name-value pairs, a hash).
 std::size_t particle_count_offset(const std::string& bytes) {
     std::size_t at = 33 + 20;
-    for (int k = 0; k < 2; ++k) {
+    const auto skip_string = [&] {
         std::uint64_t len;
         std::memcpy(&len, bytes.data() + at, 8);
         at += 8 + len;
-    }
-    return at;
+    };
+    skip_string();
+    skip_string();
+    std::uint64_t parameters;
+    std::memcpy(&parameters, bytes.data() + at, 8);
+    at += 8;
+    for (std::uint64_t k = 0; k < 2 * parameters; ++k) skip_string();
+    return at + 8;
 }
 
 struct TempDir {
@@ -455,11 +463,19 @@ TEST_CASE("Damaged, truncated and foreign checkpoints are refused with the reaso
 
     SECTION("another format version is named") {
         std::string future = good;
-        const std::uint32_t version = 2;
+        const std::uint32_t version = 3;
         std::memcpy(future.data() + 17, &version, 4);
         reseal(future);
-        REQUIRE_THROWS_WITH(decode(future), Catch::Contains("format version 2") && Catch::Contains("reads version 1") &&
+        REQUIRE_THROWS_WITH(decode(future), Catch::Contains("format version 3") && Catch::Contains("reads version 2") &&
                                                 Catch::Contains("newer powdem"));
+        // Version 1 files (before the parameter fingerprint) are named as such.
+        std::string old = good;
+        const std::uint32_t one = 1;
+        std::memcpy(old.data() + 17, &one, 4);
+        reseal(old);
+        REQUIRE_THROWS_AS(decode(old), checkpoint_error);
+        REQUIRE_THROWS_WITH(decode(old), Catch::Contains("format version 1") && Catch::Contains("reads version 2") &&
+                                             Catch::Contains("predates the parameter fingerprint"));
     }
 
     SECTION("a float checkpoint is not loaded as double, nor one model as another") {

@@ -89,7 +89,8 @@ Sim replaced_through_state(Sim& sim, const SpeciesTable<double>& species, bool r
     }
     Sim fresh(sim.model(), species, PeriodicCell<double>(state.cell_matrix), q.position, q.radius, q.species,
               LocalDamping<double>(0.7), settings(reorder));
-    fresh.restore_state(state);
+    // The state was captured with the old table: restored into the new one on purpose.
+    fresh.restore_state(state, RestoreOptions{.accept_different_parameters = true});
     return fresh;
 }
 

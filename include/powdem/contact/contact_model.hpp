@@ -3,6 +3,8 @@
 // with the union of their histories. A model without friction costs no tangential work or memory.
 
 #include <algorithm>
+#include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "powdem/contact/concepts.hpp"
@@ -14,6 +16,7 @@
 #include "powdem/contact/no_law.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
+#include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem {
@@ -98,6 +101,18 @@ public:
     [[nodiscard]] const Normal& normal() const noexcept { return normal_; }
     /// The tangential law.
     [[nodiscard]] const Tangential& tangential() const noexcept { return tangential_; }
+    /// visit("normal." + name, value) and visit("tangential." + name, value) for each parameter the
+    /// laws report through their optional visit_parameters (core/parameter_fingerprint.hpp); a law
+    /// without it reports nothing.
+    template <class Visitor>
+    void visit_parameters(Visitor&& visit) const {
+        if constexpr (HasVisitParameters<Normal>) {
+            normal_.visit_parameters([&](std::string_view name, auto v) { visit("normal." + std::string(name), v); });
+        }
+        if constexpr (HasVisitParameters<Tangential>) {
+            tangential_.visit_parameters([&](std::string_view name, auto v) { visit("tangential." + std::string(name), v); });
+        }
+    }
 
     /// One contact: the normal law at k.overlap, then the tangential law with its response;
     /// advances history.

@@ -68,6 +68,13 @@ public:
     [[nodiscard]] T stiffness_ratio() const noexcept { return ratio_; }
     /// What limits sliding under a tensile normal load.
     [[nodiscard]] TensileSliding tensile_sliding() const noexcept { return tensile_; }
+    /// visit(name, value) for mu, the stiffness ratio and the tensile rule (core/parameter_fingerprint.hpp).
+    template <class Visitor>
+    void visit_parameters(Visitor&& visit) const {
+        visit("friction_coefficient", mu_);
+        visit("stiffness_ratio", ratio_);
+        visit("tensile_sliding", tensile_);
+    }
 
     /// The largest tangential force the contact can carry under normal load N.
     [[nodiscard]] T sliding_limit(T normal_force) const noexcept {

@@ -146,6 +146,12 @@ public:
     explicit ElasticPlasticAdhesive(PlasticSimilarity<T> loading = PlasticSimilarity<T>{}) : loading_(loading) {}
 
     [[nodiscard]] const PlasticSimilarity<T>& loading() const noexcept { return loading_; }
+    /// visit(name, value) for the adhesion model and the loading law's c^2 (core/parameter_fingerprint.hpp).
+    template <class Visitor>
+    void visit_parameters(Visitor&& visit) const {
+        visit("adhesion_model", Adhesion);
+        visit("loading.similarity_constant", loading_.similarity_constant());
+    }
 
     [[nodiscard]] NormalResponse<T> evaluate(T h, const PairProperties<T>& pair, history_type& history) const noexcept {
         switch (history.state) {

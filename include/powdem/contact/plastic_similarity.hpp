@@ -27,6 +27,11 @@ public:
 
     /// Storåkers' c^2.
     [[nodiscard]] T similarity_constant() const noexcept { return c2_; }
+    /// visit("similarity_constant", c^2) (core/parameter_fingerprint.hpp).
+    template <class Visitor>
+    void visit_parameters(Visitor&& visit) const {
+        visit("similarity_constant", c2_);
+    }
 
     /// h_y = r_pq (9 pi c2 Sigma_pq / (2 E_pq))^2; +inf for a hard-hard pair.
     [[nodiscard]] T yield_indentation(const PairProperties<T>& pair) const noexcept {

@@ -42,6 +42,11 @@ public:
         : alpha_(require_in_range("local_damping", coefficient, T(0), Bound::closed, T(1), Bound::open)) {}
     /// The coefficient alpha.
     [[nodiscard]] T coefficient() const noexcept { return alpha_; }
+    /// visit("coefficient", alpha) (core/parameter_fingerprint.hpp).
+    template <class Visitor>
+    void visit_parameters(Visitor&& visit) const {
+        visit("coefficient", alpha_);
+    }
     /// F_i - alpha |F_i| sign(v_i), component by component.
     [[nodiscard]] Vector3<T> operator()(const Vector3<T>& force, const Vector3<T>& velocity, T) const noexcept {
         Vector3<T> out;
@@ -68,6 +73,11 @@ public:
     explicit ViscousDamping(T relaxation_time) : tau_(require_positive("relaxation_time", relaxation_time)) {}
     /// The relaxation time tau (s).
     [[nodiscard]] T relaxation_time() const noexcept { return tau_; }
+    /// visit("relaxation_time", tau) (core/parameter_fingerprint.hpp).
+    template <class Visitor>
+    void visit_parameters(Visitor&& visit) const {
+        visit("relaxation_time", tau_);
+    }
     /// F - m v / tau.
     [[nodiscard]] Vector3<T> operator()(const Vector3<T>& force, const Vector3<T>& velocity, T mass) const noexcept {
         return force - mass / tau_ * velocity;

@@ -18,11 +18,11 @@
 //     save_checkpoint("run.ckpt", state, extra);        // atomic: the old file survives a crash
 //     ...
 //     auto ck = load_checkpoint<Sim::State>("run.ckpt");  // Sim built from the same inputs
-//     sim.restore_state(ck.state);
+//     sim.restore_state(ck.state);                      // refuses other inputs, naming the first
 //     controller.axial_phase = ck.sections.get_value<bool>("unloading.axial_phase");
 //     ck.sections.get_streamed("rng", rng);
 //
-// Format, version 1. Integers are fixed width, everything in the writer's byte order (recorded,
+// Format, version 2 (version 1 had no parameter block). Integers are fixed width, everything in the writer's byte order (recorded,
 // and a reader of the other order refuses the file rather than converting).
 //   prelude, the same in every version (33 bytes):
 //     char[17] "powdem checkpoint"   magic
@@ -36,6 +36,8 @@
 //     str history type name, str state type name (u64 length + characters; the names as the
 //         compiler spells them, spaces removed: the state's name includes the contact model and
 //         the damping, so a checkpoint of one model cannot be loaded into another)
+//     u64 parameter count e; e x (str name, str value); u64 ParameterFingerprint::hash() of them
+//         (the State's `parameters`, CheckpointStateWithParameters; e = 0 for a State without)
 //     u64 particle count n, u64 rotating particle count r (0 or n), u64 pair count m,
 //     u64 section count s
 //   body:
@@ -64,9 +66,13 @@
 // (CheckpointStateWithForceResults below), and restore_state to take them instead of evaluating
 // the contact laws again: an evaluation advances every history (the tangential spring by v dt).
 //
-// Not covered here: the simulation's construction inputs (contact model parameters, species
-// table, settings). Restart with a Simulation built from the same inputs; restore_state checks
-// that the particle count and the contact list match.
+// The simulation's construction inputs (the laws' and damping's parameters, the species table
+// with its pair overrides, the settings) are not restored: they are recorded, as the State's
+// ParameterFingerprint (simulation/simulation_fingerprint.hpp), and Simulation::restore_state
+// refuses a state whose inputs differ from the simulation's, naming the first difference with
+// both values; RestoreOptions{.accept_different_parameters = true} restores it anyway. Restart
+// with a Simulation built from the same inputs; restore_state also checks that the particle
+// count and the contact list match.
 
 #include <algorithm>
 #include <cmath>
@@ -91,8 +97,10 @@
 #include <vector>
 
 #include "powdem/core/error.hpp"
+#include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/integrate/particles.hpp"
+#include "powdem/io/checkpoint_sections.hpp"
 #include "powdem/io/detail/atomic_file.hpp"
 #include "powdem/io/detail/checkpoint_bytes.hpp"
 #include "powdem/neighbour/index_pair.hpp"
@@ -100,106 +108,10 @@
 namespace powdem {
 
 inline constexpr std::string_view checkpoint_magic = "powdem checkpoint";
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+/// The format written; version 1 (before the parameter fingerprint) is refused by name.
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 
-// Named opaque sections for state kept outside the simulation (controllers, random engines).
-// Names are free-form; a dotted "owner.field" keeps them apart. Stored in name order.
-class CheckpointSections {
-public:
-    using map_type = std::map<std::string, std::string, std::less<>>;
-
-    // Any bytes, binary or text; replaces a section of the same name.
-    void put(std::string name, std::string bytes) { sections_.insert_or_assign(std::move(name), std::move(bytes)); }
-
-    // The object representation of a trivially copyable value (a flag, a counter, a phase enum).
-    template <class V>
-        requires std::is_trivially_copyable_v<V>
-    void put_value(std::string name, const V& v) {
-        put(std::move(name), std::string(reinterpret_cast<const char*>(&v), sizeof(V)));
-    }
-
-    /// The object representations of a run of trivially copyable values (observation rows).
-    template <class V>
-        requires std::is_trivially_copyable_v<V>
-    void put_values(std::string name, const std::vector<V>& v) {
-        put(std::move(name), std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(V)));
-    }
-
-    // The text operator<< writes, in the classic locale. Random engines and distributions
-    // define operator<< and operator>> so that reading back restores them exactly ([rand.req.eng]).
-    template <class S>
-    void put_streamed(std::string name, const S& s) {
-        std::ostringstream out;
-        out.imbue(std::locale::classic());
-        // Enough digits for any float or double a user's operator<< prints to read back exactly.
-        out.precision(std::numeric_limits<long double>::max_digits10);
-        out << s;
-        if (!out) throw invalid_parameter("powdem: CheckpointSections: section '" + name + "' could not be written");
-        put(std::move(name), std::move(out).str());
-    }
-
-    [[nodiscard]] bool contains(std::string_view name) const { return sections_.find(name) != sections_.end(); }
-    [[nodiscard]] std::size_t size() const noexcept { return sections_.size(); }
-    [[nodiscard]] const map_type& all() const noexcept { return sections_; }
-
-    [[nodiscard]] const std::string& get(std::string_view name) const {
-        const auto it = sections_.find(name);
-        if (it == sections_.end()) {
-            std::string present;
-            for (const auto& [key, bytes] : sections_) present += (present.empty() ? "'" : ", '") + key + "'";
-            throw checkpoint_error("powdem: checkpoint has no section '" + std::string(name) + "' (sections: " +
-                                   (present.empty() ? std::string("none") : present) + ")");
-        }
-        return it->second;
-    }
-
-    template <class V>
-        requires std::is_trivially_copyable_v<V> && std::default_initializable<V>
-    [[nodiscard]] V get_value(std::string_view name) const {
-        const std::string& bytes = get(name);
-        if (bytes.size() != sizeof(V)) {
-            throw checkpoint_error("powdem: checkpoint section '" + std::string(name) + "' holds " +
-                                   std::to_string(bytes.size()) + " bytes, but " + detail::type_name<V>() +
-                                   " has " + std::to_string(sizeof(V)));
-        }
-        V v{};
-        std::memcpy(static_cast<void*>(&v), bytes.data(), sizeof(V));
-        return v;
-    }
-
-    /// The values put_values() stored; the section must hold a whole number of them.
-    template <class V>
-        requires std::is_trivially_copyable_v<V> && std::default_initializable<V>
-    [[nodiscard]] std::vector<V> get_values(std::string_view name) const {
-        const std::string& bytes = get(name);
-        if (bytes.size() % sizeof(V) != 0) {
-            throw checkpoint_error("powdem: checkpoint section '" + std::string(name) + "' holds " + std::to_string(bytes.size()) +
-                                   " bytes, not a multiple of the " + std::to_string(sizeof(V)) + " of " + detail::type_name<V>());
-        }
-        std::vector<V> v(bytes.size() / sizeof(V));
-        if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), bytes.data(), bytes.size());
-        return v;
-    }
-
-    // Reads the section back into s with operator>>; all of it must be consumed.
-    template <class S>
-    void get_streamed(std::string_view name, S& s) const {
-        std::istringstream in(get(name));
-        in.imbue(std::locale::classic());
-        in >> s;
-        const bool read = !in.fail();
-        in >> std::ws;
-        if (!read || !in.eof()) {
-            throw checkpoint_error("powdem: checkpoint section '" + std::string(name) + "' does not read back as " +
-                                   detail::type_name<S>() + (read ? " (characters left over)" : ""));
-        }
-    }
-
-    friend bool operator==(const CheckpointSections&, const CheckpointSections&) = default;
-
-private:
-    map_type sections_;
-};
+// CheckpointSections: io/checkpoint_sections.hpp.
 
 namespace detail {
 template <class S>
@@ -235,6 +147,13 @@ concept CheckpointStateWithForceResults = CheckpointState<S> && requires(S& s) {
     requires std::same_as<decltype(s.contacts_in_touch), std::uint64_t>;
     requires std::same_as<decltype(s.critical_time_step), detail::state_scalar_t<S>>;
     requires std::same_as<decltype(s.energy_floor), detail::state_scalar_t<S>>;
+};
+
+/// A State that records the parameters it was computed with (Simulation<...>::State does:
+/// SimulationState::parameters); the checkpoint stores them and restore_state compares them.
+template <class S>
+concept CheckpointStateWithParameters = CheckpointState<S> && requires(S& s) {
+    requires std::same_as<decltype(s.parameters), ParameterFingerprint>;
 };
 
 template <CheckpointState State>
@@ -303,6 +222,15 @@ std::string encode_checkpoint(const State& s, const CheckpointSections& sections
     w.value(layout_flags<State>());
     w.string(type_name<H>());
     w.string(type_name<State>());
+    ParameterFingerprint none;
+    const ParameterFingerprint* parameters = &none;
+    if constexpr (CheckpointStateWithParameters<State>) parameters = &s.parameters;
+    w.value(static_cast<std::uint64_t>(parameters->entries().size()));
+    for (const auto& e : parameters->entries()) {
+        w.string(e.name);
+        w.string(e.value);
+    }
+    w.value(parameters->hash());
     w.value(static_cast<std::uint64_t>(n));
     w.value(static_cast<std::uint64_t>(r));
     w.value(static_cast<std::uint64_t>(s.pairs.size()));
@@ -453,7 +381,9 @@ Checkpoint<State> decode_checkpoint(std::string_view bytes, std::string_view con
     if (version != checkpoint_format_version) {
         reject(context, "checkpoint format version " + std::to_string(version) + ", this build of powdem reads version " +
                             std::to_string(checkpoint_format_version) +
-                            (version > checkpoint_format_version ? " (written by a newer powdem)" : ""));
+                            (version > checkpoint_format_version ? " (written by a newer powdem)"
+                             : version == 1 ? " (version 1 predates the parameter fingerprint: write the checkpoint again)"
+                                            : ""));
     }
     ByteReader r(bytes.substr(prelude_bytes, bytes.size() - prelude_bytes - trailer_bytes), context);
 
@@ -479,6 +409,17 @@ Checkpoint<State> decode_checkpoint(std::string_view bytes, std::string_view con
         reject(context, "model mismatch: the checkpoint was written by " + state_name + ", this simulation is " +
                             type_name<State>());
     }
+    ParameterFingerprint parameters;
+    const std::size_t parameter_count =
+        r.count("parameter count", 2 * sizeof(std::uint64_t), std::numeric_limits<std::uint64_t>::max());
+    for (std::size_t k = 0; k < parameter_count; ++k) {
+        std::string name = r.string("parameter name");
+        std::string value = r.string("parameter '" + name + "'");
+        parameters.add_text(std::move(name), std::move(value));
+    }
+    if (const auto stored = r.value<std::uint64_t>("parameter hash"); stored != parameters.hash()) {
+        r.fail("the parameter hash " + hex(stored) + " does not match its entries (" + hex(parameters.hash()) + ")");
+    }
     if (flags != layout_flags<State>()) {
         const auto with = [](std::uint32_t f) { return (f & has_force_results) ? "with" : "without"; };
         reject(context, "layout mismatch: the checkpoint was written " + std::string(with(flags)) +
@@ -499,6 +440,7 @@ Checkpoint<State> decode_checkpoint(std::string_view bytes, std::string_view con
 
     Checkpoint<State> out{};
     State& s = out.state;
+    if constexpr (CheckpointStateWithParameters<State>) s.parameters = std::move(parameters);
     Particles<T>& p = s.particles;
     p.position.resize(n);
     p.velocity.resize(n);

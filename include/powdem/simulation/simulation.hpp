@@ -40,6 +40,7 @@
 #include "powdem/simulation/run_checks.hpp"
 #include "powdem/simulation/simulation_contact_model.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
+#include "powdem/simulation/simulation_fingerprint.hpp"
 #include "powdem/simulation/simulation_settings.hpp"
 #include "powdem/simulation/simulation_state.hpp"
 #include "powdem/simulation/time_step_control.hpp"
@@ -231,15 +232,24 @@ public:
         update_neighbours(true);
         State s{{particles_, cell_.matrix(), velocity_gradient_, step_, time_, time_step_, energy_.external_work(),
                  energy_.initial_energy(), collect_pairs(list_), {}, stress_.virial(), touching_, critical_time_step_,
-                 energy_.floor()}};
+                 energy_.floor(), parameter_fingerprint()}};
         s.histories.reserve(s.pairs.size());
         for (std::size_t p = 0; p < s.pairs.size(); ++p) s.histories.push_back(store_[p]);
         return s;
     }
 
-    /// Continues from a captured state (of a simulation built from the same inputs). Throws
-    /// invalid_parameter if the state does not fit this simulation.
-    void restore_state(const State& s) {
+    /// The model's, species', settings' and damping's parameters as named values
+    /// (simulation_fingerprint): what capture_state records and restore_state compares.
+    [[nodiscard]] ParameterFingerprint parameter_fingerprint() const {
+        return simulation_fingerprint(model_, species_, settings_, damping_);
+    }
+
+    /// Continues from a captured state of a simulation built from the same inputs. Throws
+    /// invalid_parameter if the state does not fit this simulation, or if it was captured with
+    /// other parameters (s.parameters != parameter_fingerprint(), the message names the first
+    /// difference) unless options.accept_different_parameters.
+    void restore_state(const State& s, const RestoreOptions& options = {}) {
+        require_same_parameters(s.parameters, parameter_fingerprint(), options);
         require_restorable_particles(s.particles, particles_.size(), species_.size(), Rotations);
         particles_ = s.particles;
         if (cell_.set_matrix(s.cell_matrix) != CellStatus::ok) throw invalid_parameter("powdem: checkpoint cell matrix is invalid");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "powdem/core/error.hpp"
+#include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/integrate/particles.hpp"
 #include "powdem/neighbour/index_pair.hpp"
@@ -34,6 +35,9 @@ struct SimulationState {
     Matrix3<T> virial;  ///< Love-Weber sum (stress x volume): the next step's work, stress controllers
     std::uint64_t contacts_in_touch;  ///< contacts in touch at the last force evaluation
     T critical_time_step, energy_floor;  ///< s, J
+    /// The inputs the simulation was built from (simulation_fingerprint): restore_state refuses a
+    /// state of other inputs, and a checkpoint stores them.
+    ParameterFingerprint parameters;
 };
 
 /// Throws invalid_parameter unless the particles of a state fit a simulation of `particles`
