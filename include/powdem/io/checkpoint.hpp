@@ -22,8 +22,9 @@
 //     controller.axial_phase = ck.sections.get_value<bool>("unloading.axial_phase");
 //     ck.sections.get_streamed("rng", rng);
 //
-// Format, version 2 (version 1 had no parameter block). Integers are fixed width, everything in the writer's byte order (recorded,
-// and a reader of the other order refuses the file rather than converting).
+// Format, version 2 (version 1 had no parameter block). Integers are fixed width, everything in
+// the writer's byte order (recorded, and a reader of the other order refuses the file rather
+// than converting).
 //   prelude, the same in every version (33 bytes):
 //     char[17] "powdem checkpoint"   magic
 //     u32      format version

@@ -4,6 +4,7 @@
 /// the simulation: a controller's phase, a random engine, counters, records.
 
 #include <concepts>
+#include <cstddef>
 #include <cstring>
 #include <functional>
 #include <ios>
@@ -24,16 +25,16 @@
 
 namespace powdem {
 
-// Named opaque sections for state kept outside the simulation (controllers, random engines).
-// Names are free-form; a dotted "owner.field" keeps them apart. Stored in name order.
+/// Named opaque sections for state kept outside the simulation (controllers, random engines).
+/// Names are free-form; a dotted "owner.field" keeps them apart. Stored in name order.
 class CheckpointSections {
 public:
-    using map_type = std::map<std::string, std::string, std::less<>>;
+    using map_type = std::map<std::string, std::string, std::less<>>;  ///< name -> bytes
 
-    // Any bytes, binary or text; replaces a section of the same name.
+    /// Any bytes, binary or text; replaces a section of the same name.
     void put(std::string name, std::string bytes) { sections_.insert_or_assign(std::move(name), std::move(bytes)); }
 
-    // The object representation of a trivially copyable value (a flag, a counter, a phase enum).
+    /// The object representation of a trivially copyable value (a flag, a counter, a phase enum).
     template <class V>
         requires std::is_trivially_copyable_v<V>
     void put_value(std::string name, const V& v) {
@@ -47,8 +48,8 @@ public:
         put(std::move(name), std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(V)));
     }
 
-    // The text operator<< writes, in the classic locale. Random engines and distributions
-    // define operator<< and operator>> so that reading back restores them exactly ([rand.req.eng]).
+    /// The text operator<< writes, in the classic locale. Random engines and distributions
+    /// define operator<< and operator>> so that reading back restores them exactly ([rand.req.eng]).
     template <class S>
     void put_streamed(std::string name, const S& s) {
         std::ostringstream out;
@@ -60,10 +61,14 @@ public:
         put(std::move(name), std::move(out).str());
     }
 
+    /// Whether a section of this name exists.
     [[nodiscard]] bool contains(std::string_view name) const { return sections_.find(name) != sections_.end(); }
+    /// The number of sections.
     [[nodiscard]] std::size_t size() const noexcept { return sections_.size(); }
+    /// Every section, in name order.
     [[nodiscard]] const map_type& all() const noexcept { return sections_; }
 
+    /// The bytes of a section; checkpoint_error (listing the sections present) if there is none.
     [[nodiscard]] const std::string& get(std::string_view name) const {
         const auto it = sections_.find(name);
         if (it == sections_.end()) {
@@ -75,6 +80,7 @@ public:
         return it->second;
     }
 
+    /// The value put_value() stored; the section must hold exactly sizeof(V) bytes.
     template <class V>
         requires std::is_trivially_copyable_v<V> && std::default_initializable<V>
     [[nodiscard]] V get_value(std::string_view name) const {
@@ -103,7 +109,7 @@ public:
         return v;
     }
 
-    // Reads the section back into s with operator>>; all of it must be consumed.
+    /// Reads the section back into s with operator>>; all of it must be consumed.
     template <class S>
     void get_streamed(std::string_view name, S& s) const {
         std::istringstream in(get(name));
@@ -117,7 +123,7 @@ public:
         }
     }
 
-    friend bool operator==(const CheckpointSections&, const CheckpointSections&) = default;
+    friend bool operator==(const CheckpointSections&, const CheckpointSections&) = default;  ///< same names, same bytes
 
 private:
     map_type sections_;
