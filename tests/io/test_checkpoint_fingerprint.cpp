@@ -267,3 +267,20 @@ TEST_CASE("A compaction with w = 0 continues with w through replace_species, to 
     REQUIRE(same_bits(continued.particles().velocity, uninterrupted.particles().velocity));
     REQUIRE(continued.parameter_fingerprint() == make_simulation({}).parameter_fingerprint());
 }
+
+TEST_CASE("The first difference of fingerprints of different lengths names the entry one side lacks",
+          "[io][checkpoint][fingerprint]") {
+    // A table of two species written, one read: the second species' first field is missing here.
+    const SpeciesTable<double> one({fig3_material<double>()});
+    const ParameterFingerprint two = species_fingerprint(species_of({}));
+    const auto missing = first_parameter_difference(two, species_fingerprint(one));
+    REQUIRE(missing.has_value());
+    INFO(*missing);
+    REQUIRE(*missing == "checkpoint was written with species[1].youngs_modulus = 1.2e+11, this simulation has (absent)");
+    // The other way round: an entry only this simulation has.
+    const auto extra = first_parameter_difference(species_fingerprint(one), two);
+    REQUIRE(extra.has_value());
+    INFO(*extra);
+    REQUIRE(*extra == "checkpoint was written with species[1].youngs_modulus = (absent), this simulation has 1.2e+11");
+    REQUIRE_FALSE(first_parameter_difference(two, two).has_value());
+}
