@@ -116,6 +116,7 @@ if(POWDEM_INSTALL)
             "${PROJECT_BINARY_DIR}/powdemConfig.cmake"
             "${PROJECT_BINARY_DIR}/powdemConfigVersion.cmake"
           DESTINATION "${POWDEM_INSTALL_CMAKEDIR}")
+  install(FILES LICENSE README.md CHANGELOG.md CITATION.cff DESTINATION "${CMAKE_INSTALL_DOCDIR}")
 endif()
 
 # ---------------------------------------------------------------------------------------------

@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoint and restart (issue 3, part 9): the whole state of a simulation in one binary,
+// Checkpoint and restart: the whole state of a simulation in one binary,
 // versioned, checksummed file, so that a resumed run reproduces the uninterrupted one bit for bit.
 //
 // What is written. A simulation's State (Simulation::capture_state(): particles, with their

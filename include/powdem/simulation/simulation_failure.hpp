@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Why a run stopped: numerical failure never silently produces numbers (brief: Standards).
+/// Why a run stopped: a numerical failure never silently produces numbers (docs/style.md).
 /// The checks (run_checks.hpp) return a FailureReport; Simulation throws it as SimulationFailure.
 
 #include <cstddef>
