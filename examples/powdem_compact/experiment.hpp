@@ -192,12 +192,8 @@ private:
         rows_ = ck.sections.template get_values<powdem::Observation>("powdem-compact.rows");
         reports_ = ck.sections.template get_values<StageReport>("powdem-compact.stages");
         at_ = ck.sections.template get_value<powdem::StagePosition>("powdem.stage_position");
-        // The species the state was captured with (restore_state compares them): w switches in the
-        // unloading stage's on_begin, so a state there not yet entered (--save-compacted) is dry,
-        // and run_stages switches it as the uninterrupted run did.
-        const powdem::ProtocolPhase phase = protocol_.phase(std::min(at_.stage, names_.size() - 2));
-        const bool wet = s_.adhesion_during_compaction || phase > powdem::ProtocolPhase::unloading ||
-                         (phase == powdem::ProtocolPhase::unloading && at_.entered);
+        // The species the state was captured with (restore_state compares them).
+        const bool wet = s_.adhesion_during_compaction || protocol_.adhesive_at(at_);
         sim_ = make_sim(wet, powdem::PeriodicCell<T>(ck.state.cell_matrix), ck.state.particles.position, ck.state.particles.radius,
                         ck.state.particles.species);
         sim_->restore_state(ck.state);

@@ -103,6 +103,13 @@ TEST_CASE("CompactionProtocol: stages, the adhesion switch at D0, and a resume f
     REQUIRE(run_stages(b, first.stages(), NoObserver{}, cut).outcome == RunOutcome::interrupted);
     REQUIRE(cut.state.has_value());
     REQUIRE(cut.position.stage == 2);
+    // The table a restore needs (restore_state refuses another): wet once the unloading stage,
+    // whose on_begin switches w, was entered; dry before it (a state saved at D0).
+    REQUIRE(first.adhesive_at(cut.position));
+    REQUIRE_FALSE(first.adhesive_at(StagePosition{2, 0, false}));
+    REQUIRE_FALSE(first.adhesive_at(StagePosition{1, 10, true}));
+    REQUIRE(first.adhesive_at(StagePosition{4, 0, false}));
+    REQUIRE(first.adhesive_at(StagePosition{5, 0, false}));  // past the last stage: done, wet
     Sim c(Model{Law{}, CoulombFriction<double>{0.1}}, wet, PeriodicCell<double>(cut.state->cell_matrix), cut.state->particles.position,
           cut.state->particles.radius, cut.state->particles.species, LocalDamping<double>(0.3));
     c.restore_state(*cut.state);

@@ -12,6 +12,7 @@
 /// unloaded, the quasi-static extrema per phase, pf) and the state of its stateful parts are one
 /// plain-data struct (state(), restore()) that checkpoints store.
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -130,6 +131,13 @@ public:
     [[nodiscard]] std::span<Stage<Sim>> stages() noexcept { return stages_; }
     /// The kind of stage k.
     [[nodiscard]] ProtocolPhase phase(std::size_t k) const { return phases_.at(k); }
+    /// Whether a state captured at `at` ran with the adhesive species table: from the unloading
+    /// stage on once it was entered (its on_begin switches w; a state saved at D0 before it, such
+    /// as a compacted state, is still dry). A restore builds the simulation with that table.
+    [[nodiscard]] bool adhesive_at(const StagePosition& at) const {
+        const ProtocolPhase p = phase(std::min(at.stage, phases_.size() - 1));
+        return p > ProtocolPhase::unloading || (p == ProtocolPhase::unloading && at.entered);
+    }
     [[nodiscard]] const CompactionProtocolParameters& parameters() const noexcept { return p_; }
 
     /// Updates the marks from an observation taken in stage k (call it from the observer).

@@ -8,6 +8,7 @@
 
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/species_table.hpp"
+#include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/integrate/particles.hpp"
 
@@ -53,6 +54,19 @@ template <class Model>
     for (std::size_t p = 0; p < species.size(); ++p)
         for (std::size_t q = 0; q < species.size(); ++q) range = std::max(range, model.interaction_range(species.pair(p, q, T(1), T(1))));
     return range;
+}
+
+/// Throws invalid_parameter when a replacement species table needs a longer interaction range than
+/// the neighbour list was built for (list_range): its contacts could act beyond the listed pairs.
+template <class Model>
+void require_range_within(const Model& model, const SpeciesTable<typename Model::scalar_type>& species,
+                          typename Model::scalar_type list_range) {
+    const auto range = max_interaction_range(model, species);
+    if (range > list_range) {
+        throw invalid_parameter("powdem: replace_species: the new species need an interaction range of " +
+                                detail::format_value(range) + " m, above the " + detail::format_value(list_range) +
+                                " m the neighbour list was built for");
+    }
 }
 
 }  // namespace powdem

@@ -71,6 +71,14 @@ void require_species_cover(const Particles<T>& particles, const SpeciesTable<T>&
     }
 }
 
+/// Recomputes every mass from its species' density (a replacement table), times mass_scaling.
+template <Real T>
+void recompute_masses(Particles<T>& particles, const SpeciesTable<T>& species, T mass_scaling) {
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        particles.mass[i] = scaled_sphere_mass(species, particles.species[i], particles.radius[i], mass_scaling);
+    }
+}
+
 /// Throws invalid_parameter unless i indexes one of n particles.
 inline void require_particle_index(std::size_t i, std::size_t n) {
     if (i >= n) {

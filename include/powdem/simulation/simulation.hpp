@@ -202,17 +202,10 @@ public:
     /// otherwise invalid_parameter is thrown and the run is unchanged.
     void replace_species(SpeciesTable<T> species) {
         require_species_cover(particles_, species);
-        const T range = max_interaction_range(model_, species);
-        if (range > list_.interaction_range()) {
-            throw invalid_parameter("powdem: replace_species: the new species need an interaction range of " +
-                                    detail::format_value(range) + " m, above the " +
-                                    detail::format_value(list_.interaction_range()) + " m the neighbour list was built for");
-        }
+        require_range_within(model_, species, list_.interaction_range());
         update_neighbours(true);
         species_ = std::move(species);
-        for (std::size_t i = 0; i < particles_.size(); ++i) {
-            particles_.mass[i] = scaled_sphere_mass(species_, particles_.species[i], particles_.radius[i], settings_.mass_scaling);
-        }
+        recompute_masses(particles_, species_, settings_.mass_scaling);
         uniform_.detect(species_, particles_);
         if constexpr (model_has_pair_properties_hook<Model>) {
             for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
@@ -268,12 +261,8 @@ public:
         const NeighbourUpdate u = list_.build(cell_, particles_.position, particles_.radius);
         if (u.status != NeighbourStatus::ok) throw invalid_parameter("powdem: checkpoint positions: " + std::string(to_string(u.status)));
         (void)store_.sync(list_);
-        // The rebuilt list holds the same pairs in the same order as the one captured.
-        const std::vector<IndexPair> pairs = collect_pairs(list_);
-        if (pairs.size() != s.pairs.size() || !std::equal(pairs.begin(), pairs.end(), s.pairs.begin())) {
-            throw invalid_parameter("powdem: checkpoint contact list does not match the restored positions");
-        }
-        for (std::size_t p = 0; p < pairs.size(); ++p) store_[p] = s.histories[p];
+        require_same_pairs(collect_pairs(list_), s.pairs);
+        for (std::size_t p = 0; p < s.pairs.size(); ++p) store_[p] = s.histories[p];
         rebuild_layout();
         stress_ = love_weber_from_virial(s.virial);  // forces and torques are the state's own
         touching_ = static_cast<std::size_t>(s.contacts_in_touch);

@@ -4,6 +4,7 @@
 /// (io/checkpoint.hpp). Simulation<Model, D, Rotations>::State derives from SimulationState<T, history>
 /// and adds nothing but its name.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -59,6 +60,14 @@ void require_restorable_particles(const Particles<T>& p, std::size_t particles, 
     }
     if (p.has_rotations() != rotations) {
         throw invalid_parameter("powdem: checkpoint rotational state does not match the simulation's Rotations");
+    }
+}
+
+/// Throws invalid_parameter unless the list rebuilt from a restored state holds the captured pairs
+/// in the captured order (the histories are stored by entry).
+inline void require_same_pairs(const std::vector<IndexPair>& rebuilt, const std::vector<IndexPair>& captured) {
+    if (rebuilt.size() != captured.size() || !std::equal(rebuilt.begin(), rebuilt.end(), captured.begin())) {
+        throw invalid_parameter("powdem: checkpoint contact list does not match the restored positions");
     }
 }
 
