@@ -125,7 +125,7 @@ def canonical(options):
 def job_line(exe, folder, options):
     """Skips a run with a summary or a recorded exit code (deterministic failures are not rerun)."""
     q = shlex.quote
-    cmd = " ".join(q(c) for c in [exe, *options, "--quiet", "--no-plot", "--out", str(folder)])
+    cmd = " ".join(q(c) for c in [exe, *options, "--quiet", "--no-plot", "--force", "--out", str(folder)])  # --force: a run without a summary is redone
     if Path("/usr/bin/time").is_file():  # CPU seconds beside the wall time: the machine may be shared
         cmd = f"/usr/bin/time -f '%U %S' -o {q(str(folder))}.time " + cmd
     return (f"test -f {q(str(folder / 'summary.json'))} || test -f {q(str(folder))}.rc || "

@@ -66,7 +66,7 @@ def main():
     for key, (label, options) in unique.items():
         folder = out / "runs" / label
         folder_of[key] = folder
-        cmd = [exe, *options, "--quiet", "--no-plot", "--out", str(folder)]
+        cmd = [exe, *options, "--quiet", "--no-plot", "--force", "--out", str(folder)]  # --force: only runs without a summary are rerun
         lines.append(f"test -f {shlex.quote(str(folder / 'summary.json'))} || " + " ".join(shlex.quote(c) for c in cmd) +
                      f" > {shlex.quote(str(folder))}.log 2>&1")
     (out / "jobs.txt").write_text("".join(line + "\n" for line in lines))

@@ -97,25 +97,29 @@ public:
 
     [[nodiscard]] const char* current_stage() const { return at_.stage + 1 < names_.size() ? names_[at_.stage + 1].c_str() : "done"; }
 
-    // Runs (or resumes) to the end and writes the output folder.
-    void run() {
+    // Builds the packing, or reads the state to resume or start from, and checks it against the
+    // scene: every refusal comes from here or earlier, before the run writes anything.
+    void prepare() {
         t_start_ = last_progress_ = Clock::now();
-        out_ = fs::path(s_.out);  // created by main()
-        print_header();
+        out_ = fs::path(s_.out);
         if (s_.resume) {
             if (!fs::exists(out_ / "checkpoint.ckpt")) {
-                throw powdem::invalid_parameter("powdem-compact: --resume: no checkpoint in '" + s_.out +
-                                                "' (run with --checkpoint-every first)");
+                throw powdem::invalid_parameter("--resume: no checkpoint in '" + s_.out + "' (run with --checkpoint-every first)");
             }
             restore(out_ / "checkpoint.ckpt", "resume", "powdem-compact.scene", physics_inputs(s_));
-            if (!s_.quiet) {
-                std::fprintf(stderr, "powdem-compact: resumed at step %llu, stage %s\n", (unsigned long long)sim_->step_count(), current_stage());
-            }
         } else if (!s_.from_compacted.empty()) {  // its position: unloading, not begun
             restore(s_.from_compacted, "from-compacted", "powdem-compact.compaction", compaction_inputs(s_));
             clocks_.before = 0;
         } else {
             start_fresh();
+        }
+    }
+
+    // Runs from the prepared state to the end and writes history.csv, then summary.json.
+    void run() {
+        print_header();
+        if (s_.resume && !s_.quiet) {
+            std::fprintf(stderr, "powdem-compact: resumed at step %llu, stage %s\n", (unsigned long long)sim_->step_count(), current_stage());
         }
         stage_t0_ = Clock::now();
         auto observer = [this](const Sim& sim, std::size_t k) {
@@ -148,6 +152,12 @@ private:
         if (s_.hard_fraction > 0) request.species_volume_fractions = {1 - s_.hard_fraction, s_.hard_fraction};
         request.attempts_per_particle = 10'000'000;  // near the RSA limit; 1e7 never failed in 20 seeds at D = 0.35
         const auto packing = powdem::random_loose_packing(request);
+        const auto hard = std::size_t(std::count(packing.species.begin(), packing.species.end(), 1u));
+        if (s_.hard_fraction > 0 && (hard == 0 || (hard == s_.particles && !s_.soft_is_elastic()))) {
+            throw powdem::invalid_parameter("--hard-fraction = " + powdem::format_readable(s_.hard_fraction) + " with --particles " +
+                                            std::to_string(s_.particles) + " gives " + std::to_string(hard) +
+                                            " hard particles: the composite needs both species (more particles or another fraction)");
+        }
         std::vector<powdem::Vector3<T>> x;  // the packing is drawn in double and rounded to T (a copy in double)
         std::vector<T> r;
         for (const auto& p : packing.positions) x.push_back(p.template cast<T>());
@@ -174,18 +184,18 @@ private:
         powdem::save_checkpoint(file, st, c);
     }
 
+    // A checkpoint that cannot be read, belongs to another scene or does not restore is bad input.
     void restore(const fs::path& file, const char* option, const char* inputs_name, const ordered_json& inputs) {
-        auto ck = [&] {
-            try {
-                return powdem::load_checkpoint<typename Sim::State>(file);
-            } catch (const std::exception& e) {
-                throw powdem::invalid_parameter(std::string("powdem-compact: --") + option + " '" + file.string() + "': " + e.what());
-            }
-        }();
-        if (const std::string diff = first_difference(inputs, ordered_json::parse(ck.sections.get(inputs_name))); !diff.empty()) {
-            throw powdem::invalid_parameter(std::string("powdem-compact: --") + option + ": '" + file.string() +
-                                            "' belongs to another scene: " + diff);
+        try {
+            restore_checked(file, inputs_name, inputs);
+        } catch (const std::exception& e) {
+            throw powdem::invalid_parameter(std::string("--") + option + " '" + file.string() + "': " + e.what());
         }
+    }
+    void restore_checked(const fs::path& file, const char* inputs_name, const ordered_json& inputs) {
+        auto ck = powdem::load_checkpoint<typename Sim::State>(file);
+        const std::string diff = first_difference(inputs, ordered_json::parse(ck.sections.get(inputs_name)));
+        if (!diff.empty()) throw std::runtime_error("belongs to another scene: " + diff);
         protocol_.restore(ck.sections.template get_value<powdem::CompactionProtocolState>("powdem.compaction_protocol"));
         initial_cell_ = ck.sections.template get_value<std::array<double, 9>>("powdem-compact.initial_cell");
         clocks_ = ck.sections.template get_value<Clocks>("powdem-compact.clocks");

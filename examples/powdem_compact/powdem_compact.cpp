@@ -16,13 +16,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
-
-#if !defined(_WIN32)
-#include <sys/wait.h>
-#endif
-
-#include <CLI/CLI.hpp>
+#include <vector>
 
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/coulomb_friction.hpp"
@@ -30,8 +26,12 @@
 #include "powdem/contact/hertz.hpp"
 #include "powdem/contact/no_law.hpp"
 #include "powdem/core/error.hpp"
+#include "powdem/io/atomic_file.hpp"
+#include "powdem/io/output_folder.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
+#include "powdem/tools/plot_script.hpp"
 
+#include "command_line.hpp"
 #include "experiment.hpp"
 #include "scene.hpp"
 
@@ -46,41 +46,43 @@ using namespace powdem_compact;
 
 constexpr int exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_stopped = 4;
 
-std::string shell_quote(const std::string& s) {
-    std::string out = "'";
-    for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return out + "'";
-}
-
-// plot_compact.py beside the executable, else in the source tree; exit code 3 means no matplotlib.
 void make_plots(const Scene& s) {
-    std::error_code ec;
-    fs::path script = s.plot_script;
-    if (script.empty()) {
-        const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-        script = !ec && fs::is_regular_file(self.parent_path() / "plot_compact.py", ec) ? self.parent_path() / "plot_compact.py"
-                                                                                      : fs::path(POWDEM_COMPACT_PLOT_SCRIPT);
-    }
-    if (script.empty() || !fs::is_regular_file(script, ec)) {
-        std::fprintf(stderr, "powdem-compact: plots skipped: plot_compact.py not found (pass --plot-script)\n");
-        return;
-    }
-    const std::string command = shell_quote(s.python) + " " + shell_quote(script.string()) + " " + shell_quote(s.out);
-    std::fflush(stdout);
-    const int status = std::system(command.c_str());
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-    if (code == 3) {
-        std::fprintf(stderr, "powdem-compact: plots skipped: matplotlib is not available to '%s' (apt-get install "
-                             "python3-matplotlib)\n", s.python.c_str());
-    } else if (code != 0) {
-        std::fprintf(stderr, "powdem-compact: plot script failed with exit code %d: %s\n", code, command.c_str());
-    }
+    const auto script = powdem::find_plot_script(s.plot_script, "plot_compact.py", POWDEM_COMPACT_PLOT_SCRIPT);
+    (void)powdem::run_plot_script("powdem-compact", s.python, script, {s.out});
 }
 
+// The files of a run: a folder holding any of them holds a run (refused without --resume or --force).
+const std::vector<std::string> run_files = {"summary.json", "history.csv", "scene.toml", "checkpoint.ckpt",
+                                            "pressure_density.png", "stress_strain.png"};
+
+// Every check first (inputs, the packing or the checkpoint to resume, --out and --save-compacted
+// writable), then the folder is claimed (locked), then the run writes scene.toml, checkpoints,
+// history.csv and, last, summary.json, each through a temporary file renamed into place.
 template <class Normal, class Tangential>
 void run_with(const Scene& s, Normal normal, Tangential tangential, const std::string& law) {
     using Model = powdem::ContactModel<Normal, Tangential>;
     Experiment<Model> experiment(s, Model{std::move(normal), std::move(tangential)}, law);
+    const fs::path out(s.out);
+    const auto claim_folder = [&] {
+        return powdem::OutputFolder::claim(out, {.option = "--out",
+                                                 .claim = s.resume  ? powdem::FolderClaim::resume
+                                                          : s.force ? powdem::FolderClaim::replace
+                                                                    : powdem::FolderClaim::fresh,
+                                                 .run_files = run_files, .run_folders = {"vtk"}});
+    };
+    if (!s.save_compacted.empty()) powdem::require_writable_destination(s.save_compacted, "--save-compacted");
+    std::optional<powdem::OutputFolder> folder;
+    if (s.resume && !s.dry_run) folder.emplace(claim_folder());  // locked before its checkpoint is read
+    if (!s.resume) powdem::require_creatable_folder(out, "--out");
+    experiment.prepare();
+    if (s.dry_run) {
+        std::printf("powdem-compact: --dry-run: every input checked; nothing written. The resolved scene:\n%s",
+                    scene_toml(s).c_str());
+        return;
+    }
+    if (!folder) folder.emplace(claim_folder());
+    folder->remove("summary.json");  // its presence means a complete run: it comes back last
+    folder->write("scene.toml", scene_toml(s));
     try {
         experiment.run();
     } catch (const powdem::SimulationFailure& e) {
@@ -88,6 +90,7 @@ void run_with(const Scene& s, Normal normal, Tangential tangential, const std::s
                                  "\n(a smaller --strain-rate, a larger --mass-scaling or a smaller --time-step-safety keeps "
                                  "the packing nearer equilibrium)");
     }
+    if (!s.no_plot) make_plots(s);
 }
 
 // The smallest law the scene needs (docs/theory.md sections 2-4).
@@ -134,41 +137,31 @@ void dispatch(const Scene& s) {
 
 int main(int argc, char** argv) {
     Scene s;
-    CLI::App app{"The numerical experiments of docs/theory.md section 8 (powdem): isostatic or closed-die compaction of a\n"
-                 "random packing to D0, unloading to zero mean pressure and, isostatic, tension through the failure\n"
-                 "pressure. Writes summary.json, history.csv, scene.toml and plots into --out.",
-                 "powdem-compact"};
-    app.get_formatter()->column_width(32);
-    app.set_config("--scene", "", "scene file: TOML lines `option-name = value` (the long option names); the command "
-                                  "line overrides it");
-    app.allow_config_extras(CLI::config_extras_mode::error);
-    add_scene_options(app, s);
     try {
-        app.parse(argc, argv);
+        s = parse_command_line(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        Scene defaults;
+        std::cout << CommandLine(defaults).app.help();
+        return exit_ok;
     } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e);
-        return code == 0 ? exit_ok : exit_usage;
+        std::cerr << "powdem-compact: error: " << e.what() << " (see --help)\n";
+        return exit_usage;
+    } catch (const powdem::invalid_parameter& e) {
+        std::cerr << "powdem-compact: error: " << e.what() << '\n';
+        return exit_usage;
     }
 #ifndef _OPENMP
     if (s.threads > 1) std::fprintf(stderr, "powdem-compact: built without OpenMP: --threads %d runs on 1 thread\n", s.threads);
 #endif
     try {
-        validate_scene(s);
-        fs::create_directories(s.out);
-        {
-            std::ofstream scene_file(fs::path(s.out) / "scene.toml");
-            scene_file << "# powdem-compact scene, every option resolved (rerun: powdem-compact --scene scene.toml)\n"
-                       << app.config_to_str(true, false);
-        }
         dispatch(s);
     } catch (const StoppedForResume& stop) {
         std::printf("powdem-compact: stopped at step %llu with a checkpoint in %s (continue with --resume)\n",
                     static_cast<unsigned long long>(stop.step), s.out.c_str());
         return exit_stopped;
-    } catch (const std::exception& e) {  // bad input (invalid_parameter) or a failed run
+    } catch (const std::exception& e) {  // bad input (invalid_parameter), a failed run or an unwritable file
         std::cerr << "powdem-compact: error: " << e.what() << '\n';
         return dynamic_cast<const powdem::invalid_parameter*>(&e) ? exit_usage : exit_failure;
     }
-    if (!s.no_plot) make_plots(s);
     return exit_ok;
 }

@@ -2,19 +2,22 @@
 // The scene of one powdem-compact run: every input of the experiment, with the defaults
 // (the paper's Fig. 3 material, mu = 0.1, isostatic, D0 = 0.80, 400 particles).
 //
-// One source of truth. add_scene_options() registers every field as a CLI11 option with its
-// range check; a scene file (--scene, TOML `key = value` lines with the option names) is read by
-// CLI11's own config parser, so the file and the command line share one set of names, ranges and
-// error messages, and the command line overrides the file. Unknown keys in the file are errors.
+// One source of truth: scene_parameters() lists every field with its name, range and help, and
+// the command line, the scene file (--scene: TOML `name = value`, read by toml++) and the
+// resolved scene.toml a run writes all go through it (include/powdem/tools/). Combinations that
+// cannot work are refused by validate_scene(); the packing-dependent ones (a hard fraction that
+// leaves no particle of a species) by the experiment before anything is written.
 
 #include <cstdint>
 #include <limits>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "powdem/contact/material.hpp"
+#include "powdem/core/error.hpp"
+#include "powdem/tools/parameter_table.hpp"
+#include "powdem/tools/strict_number.hpp"
 
 namespace powdem_compact {
 
@@ -69,6 +72,8 @@ struct Scene {
     std::string from_compacted;                 // start from such a state: unloading with this scene's w
     std::uint64_t vtk_every = 0;
     std::uint64_t observe_every = 0;            // steps between history rows; 0: per stage defaults
+    bool force = false;                         // replace the run in --out
+    bool dry_run = false;                       // check and print the resolved scene only
     bool quiet = false;
     bool no_plot = false;
     std::string python = "/usr/bin/python3";
@@ -88,85 +93,82 @@ struct Scene {
     }
 };
 
-inline void add_scene_options(CLI::App& app, Scene& s) {
-    // The last occurrence wins (a command line may repeat an option, e.g. appended by a script).
-    app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-    auto positive = CLI::PositiveNumber;
-    auto opt = [&app](const char* name, auto& value, const char* help) { return app.add_option(name, value, help)->capture_default_str(); };
-    opt("--experiment", s.experiment, "isostatic | closed-die (compaction along x3, x1 and x2 held)")
-        ->check(CLI::IsMember({"isostatic", "closed-die"}));
-    opt("--unloading", s.unloading,
-        "closed die: proportional (Eq. 22) | non-proportional (Eq. 23); isostatic unloading is always isostatic")
-        ->check(CLI::IsMember({"proportional", "non-proportional"}));
-    opt("--adhesion-model", s.adhesion_model, "paper (Eq. 9-13 as published) | displacement-consistent (docs/theory.md section 3 (i))")
-        ->check(CLI::IsMember({"paper", "displacement-consistent"}));
-    app.add_flag("--adhesion-during-compaction", s.adhesion_during_compaction,
-        "contacts that unload locally during compaction feel w too (default: adhesion acts from D0 on, so one compacted state serves every w; docs/validation.md measures the difference)");
-    opt("--particles", s.particles, "number of particles")->check(CLI::Range(std::size_t{20}, std::size_t{2'000'000}));
-    opt("--initial-density", s.initial_density, "relative density of the random loose packing")->check(CLI::Range(0.05, 0.38));
-    opt("--relative-density", s.relative_density, "D0 reached by compaction (the paper: 0.70-0.95)")->check(CLI::Range(0.64, 0.97));
-    opt("--seed", s.seed, "seed of the random packing");
-    opt("--youngs-modulus", s.youngs_modulus, "E of the soft particles, Pa")->check(positive);
-    opt("--poisson-ratio", s.poisson_ratio, "nu of all particles")->check(CLI::Range(0.0, 0.4999));
-    opt("--yield-stress", s.yield_stress, "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")
-        ->check(CLI::Range(1.0, std::numeric_limits<double>::infinity()));
-    opt("--mass-density", s.mass_density, "rho of all particles, kg/m^3")->check(positive);
-    opt("--radius", s.radius, "particle radius R, m (monosize)")->check(CLI::Range(1e-9, 1.0));
-    opt("--work-of-adhesion", s.work_of_adhesion, "w of soft-soft and soft-hard contacts, J/m^2 (0: no adhesion)")
-        ->check(CLI::Range(0.0, 1e4));
-    opt("--hard-fraction", s.hard_fraction, "f2: solid volume fraction of hard elastic particles")->check(CLI::Range(0.0, 1.0));
-    opt("--hard-youngs-modulus", s.hard_youngs_modulus, "E of the hard particles, Pa (0: 10 x --youngs-modulus)")
-        ->check(CLI::Range(0.0, 1e15));
-    opt("--friction", s.friction, "Coulomb coefficient mu of every contact (0: no tangential force)")->check(CLI::Range(0.0, 10.0));
-    opt("--strain-rate", s.strain_rate,
-        "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales with rate x sqrt(mass scaling)")
-        ->check(positive);
-    opt("--gas-rate-factor", s.gas_rate_factor, "the gas phase below --gas-density runs this much faster (1: off)")
-        ->check(CLI::Range(1.0, 1000.0));
-    opt("--gas-density", s.gas_density, "relative density where the slow compaction starts")->check(CLI::Range(0.36, 0.62));
-    opt("--final-rate-factor", s.final_rate_factor,
-        "below P = 0.1 P0 the unloading slows in proportion to P down to this x --strain-rate, the rate of the tension (1: no slow-down)")
-        ->check(CLI::Range(1e-4, 1.0));
-    opt("--mass-scaling", s.mass_scaling, "factor (>= 1) on every mass: dt grows as its square root")->check(CLI::Range(1.0, 1e12));
-    opt("--damping", s.damping, "Cundall local damping coefficient")->check(CLI::Range(0.0, 0.99));
-    opt("--time-step-safety", s.time_step_safety, "time step over the critical step (Gershgorin bound)")
-        ->check(CLI::Range(0.001, 1.0));
-    opt("--skin", s.skin, "Verlet skin over the radius")->check(CLI::Range(0.0, 2.0));
-    opt("--max-overlap-ratio", s.max_overlap_ratio, "h / min(r) at which the run stops as a runaway overlap")
-        ->check(CLI::Range(0.01, 1.0));
-    opt("--max-steps", s.max_steps, "steps allowed per stage before the run stops with an error")
-        ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
-    opt("--precision", s.precision,
-        "scalar type of the simulation: double | float (float: only the full law, ElasticPlasticAdhesive<paper> + CoulombFriction, i.e. w > 0, mu > 0, plastic soft particles, --adhesion-model paper); observations and the summary are double either way")
-        ->check(CLI::IsMember({"double", "float"}));
-    opt("--threads", s.threads, "threads of the force loop (OpenMP builds)")->check(CLI::Range(1, 1024));
-    opt("--out", s.out, "output folder (created)");
-    opt("--checkpoint-every", s.checkpoint_every, "steps between checkpoints (<out>/checkpoint.ckpt; 0: none)");
-    app.add_flag("--resume", s.resume, "continue the run in --out from its checkpoint (same scene required)");
-    opt("--stop-after", s.stop_after,
-        "stop with a checkpoint at the first checkpoint step at or after this one (needs --checkpoint-every); continue with --resume");
-    app.add_option("--save-compacted", s.save_compacted, "write the compacted state at D0 to this file (sweeps)");
-    app.add_option("--from-compacted", s.from_compacted,
-        "skip the compaction: start unloading from a --save-compacted file of the same scene (any w)");
-    opt("--vtk-every", s.vtk_every, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)");
-    opt("--observe-every", s.observe_every, "steps between history rows (0: 500 gas, 200 compaction, 20 after)");
-    app.add_flag("--quiet", s.quiet, "no progress lines on stderr");
-    app.add_flag("--no-plot", s.no_plot, "do not run the plot script");
-    opt("--python", s.python, "python3 with matplotlib for the plots");
-    app.add_option("--plot-script", s.plot_script, "plot_compact.py (default: beside the executable, else the source tree)");
+// Every input, its name on the command line and in a scene file, its range and its help.
+// The table holds references into s: it must not outlive it.
+inline powdem::ParameterTable scene_parameters(Scene& s) {
+    using powdem::RealRange;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    constexpr std::uint64_t steps_cap = 1'000'000'000'000'000;  // 1e15 steps: centuries of compute, no wrap
+    powdem::ParameterTable t;
+    t.choice("experiment", s.experiment, {"isostatic", "closed-die"}, "isostatic | closed-die (compaction along x3, x1 and x2 held)")
+        .choice("unloading", s.unloading, {"proportional", "non-proportional"},
+                "closed die: proportional (Eq. 22) | non-proportional (Eq. 23); isostatic unloading is always isostatic")
+        .choice("adhesion-model", s.adhesion_model, {"paper", "displacement-consistent"},
+                "paper (Eq. 9-13 as published) | displacement-consistent (docs/theory.md section 3 (i))")
+        .flag("adhesion-during-compaction", s.adhesion_during_compaction,
+              "contacts that unload locally during compaction feel w too (default: adhesion acts from D0 on, so one compacted state serves every w)")
+        .integer("particles", s.particles, std::size_t{20}, std::size_t{2'000'000}, "number of particles")
+        .real("initial-density", s.initial_density, RealRange::closed(0.05, 0.38), "relative density of the random loose packing")
+        .real("relative-density", s.relative_density, RealRange::closed(0.64, 0.97), "D0 reached by compaction (the paper: 0.70-0.95)")
+        .integer("seed", s.seed, std::uint64_t{0}, std::numeric_limits<std::uint64_t>::max(), "seed of the random packing")
+        .real("youngs-modulus", s.youngs_modulus, RealRange::closed(1e3, 1e15), "E of the soft particles, Pa")
+        .real("poisson-ratio", s.poisson_ratio, RealRange::closed(0, 0.4999), "nu of all particles")
+        .real("yield-stress", s.yield_stress, RealRange::closed(1, inf), "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")
+        .real("mass-density", s.mass_density, RealRange::closed(1e-3, 1e6), "rho of all particles, kg/m^3")
+        .real("radius", s.radius, RealRange::closed(1e-9, 1), "particle radius R, m (monosize)")
+        .real("work-of-adhesion", s.work_of_adhesion, RealRange::closed(0, 1e4), "w of soft-soft and soft-hard contacts, J/m^2 (0: no adhesion)")
+        .real("hard-fraction", s.hard_fraction, {0, 1, powdem::Bound::closed, powdem::Bound::open},
+              "f2: solid volume fraction of hard elastic particles")
+        .real("hard-youngs-modulus", s.hard_youngs_modulus, RealRange::closed(0, 1e15), "E of the hard particles, Pa (0: 10 x --youngs-modulus)")
+        .real("friction", s.friction, RealRange::closed(0, 10), "Coulomb coefficient mu of every contact (0: no tangential force)")
+        .real("strain-rate", s.strain_rate, RealRange::closed(1e-6, 1e9),
+              "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales with rate x sqrt(mass scaling)")
+        .real("gas-rate-factor", s.gas_rate_factor, RealRange::closed(1, 1000), "the gas phase below --gas-density runs this much faster (1: off)")
+        .real("gas-density", s.gas_density, RealRange::closed(0.36, 0.62), "relative density where the slow compaction starts")
+        .real("final-rate-factor", s.final_rate_factor, RealRange::closed(1e-4, 1),
+              "below P = 0.1 P0 the unloading slows in proportion to P down to this x --strain-rate, the rate of the tension (1: no slow-down)")
+        .real("mass-scaling", s.mass_scaling, RealRange::closed(1, 1e12), "factor on every mass: dt grows as its square root")
+        .real("damping", s.damping, RealRange::closed(0, 0.99), "Cundall local damping coefficient")
+        .real("time-step-safety", s.time_step_safety, RealRange::closed(0.001, 1), "time step over the critical step (Gershgorin bound)")
+        // Open at 0: with no skin a contact that forms between two rebuilds is never listed.
+        .real("skin", s.skin, {0, 2, powdem::Bound::open, powdem::Bound::closed}, "Verlet skin over the radius")
+        .real("max-overlap-ratio", s.max_overlap_ratio, RealRange::closed(0.01, 1), "h / min(r) at which the run stops as a runaway overlap")
+        .integer("max-steps", s.max_steps, std::uint64_t{1}, steps_cap, "steps allowed per stage before the run stops with an error")
+        .choice("precision", s.precision, {"double", "float"},
+                "scalar type of the simulation (float: only the full law, ElasticPlasticAdhesive<paper> + CoulombFriction); the summary is double either way")
+        .integer("threads", s.threads, 1, 1024, "threads of the force loop (OpenMP builds)")
+        .text("out", s.out, "output folder (created; refused if it holds another run, see --resume and --force)")
+        .integer("checkpoint-every", s.checkpoint_every, std::uint64_t{0}, steps_cap, "steps between checkpoints (<out>/checkpoint.ckpt; 0: none)")
+        .integer("stop-after", s.stop_after, std::uint64_t{0}, steps_cap,
+                 "stop with a checkpoint at the first checkpoint step at or after this one (needs --checkpoint-every); continue with --resume")
+        .text("save-compacted", s.save_compacted, "write the compacted state at D0 to this file (sweeps)")
+        .text("from-compacted", s.from_compacted, "skip the compaction: start unloading from a --save-compacted file of the same scene (any w)")
+        .integer("vtk-every", s.vtk_every, std::uint64_t{0}, steps_cap, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)")
+        .integer("observe-every", s.observe_every, std::uint64_t{0}, steps_cap, "steps between history rows (0: 500 gas, 200 compaction, 20 after)")
+        .flag("quiet", s.quiet, "no progress lines on stderr")
+        .flag("no-plot", s.no_plot, "do not run the plot script")
+        .text("python", s.python, "python3 with matplotlib for the plots")
+        .text("plot-script", s.plot_script, "plot_compact.py (default: beside the executable, else the source tree)")
+        .flag("resume", s.resume, "continue the run in --out from its checkpoint (same scene required)").not_in_scene()
+        .flag("force", s.force, "replace the run that --out holds (its files are removed first)").not_in_scene()
+        .flag("dry-run", s.dry_run, "check every input and print the resolved scene; write nothing").not_in_scene();
+    return t;
 }
 
 // Checks what single-option ranges cannot: combinations. Throws powdem::invalid_parameter.
 inline void validate_scene(const Scene& s) {
-    auto fail = [](const std::string& what) { throw powdem::invalid_parameter("powdem-compact: " + what); };
-    if (s.hard_fraction >= 1 && !s.soft_is_elastic()) fail("hard-fraction = 1 leaves no soft particle; allowed [0, 1)");
+    auto fail = [](const std::string& what) { throw powdem::invalid_parameter(what); };
     auto above = [&](const char* a, double va, const char* b, double vb) {
-        if (va <= vb) fail(std::string(a) + " = " + std::to_string(va) + " must be above " + b + " = " + std::to_string(vb));
+        if (va <= vb) fail(std::string("--") + a + " = " + powdem::format_readable(va) + " must be above --" + b + " = " + powdem::format_readable(vb));
     };
     if (s.gas_rate_factor != 1) above("gas-density", s.gas_density, "initial-density", s.initial_density);
     above("relative-density", s.relative_density, "gas-density", s.gas_density);
-    if (s.stop_after > 0 && s.checkpoint_every == 0) fail("stop-after needs checkpoint-every > 0");
-    if (s.resume && !s.from_compacted.empty()) fail("resume and from-compacted exclude each other");
+    if (s.stop_after > 0 && s.checkpoint_every == 0) fail("--stop-after needs --checkpoint-every > 0");
+    if (s.resume && !s.from_compacted.empty()) fail("--resume and --from-compacted exclude each other");
+    if (s.resume && s.force) fail("--resume continues the run in --out and --force replaces it: pass one");
+    if (!s.save_compacted.empty() && !s.from_compacted.empty()) {
+        fail("--save-compacted with --from-compacted: the run starts after the compaction, there is no compacted state to save");
+    }
     if (s.precision == "float") {
         // Compile time: float is instantiated for one law of the eight (powdem_compact.cpp).
         const char* why = s.soft_is_elastic()              ? "yield-stress = inf (Hertz alone)"
@@ -174,10 +176,15 @@ inline void validate_scene(const Scene& s) {
                           : s.friction == 0                ? "friction = 0 (no tangential force)"
                           : s.adhesion_model != "paper"    ? "adhesion-model = displacement-consistent"
                                                            : nullptr;
-        if (why) fail(std::string("precision = float is built only for the full law (ElasticPlasticAdhesive<paper> + CoulombFriction); "
-                                  "this scene has ") + why + ": use precision = double");
+        if (why) fail(std::string("--precision float is built only for the full law (ElasticPlasticAdhesive<paper> + CoulombFriction); "
+                                  "this scene has --") + why + ": use --precision double");
     }
     (void)powdem::validate(s.soft_material());
+}
+
+// scene.toml: every parameter resolved, a scene file that reruns this run.
+inline std::string scene_toml(Scene s) {
+    return "# powdem-compact scene, every option resolved (rerun: powdem-compact --scene scene.toml)\n" + scene_parameters(s).to_toml();
 }
 
 // The fields that define the compacted state: a --from-compacted file must match them all.

@@ -83,9 +83,7 @@ void Experiment<Model>::finish() {
     j["performance"] = {{"wall_time", wall}, {"steps", steps}, {"us_per_particle_step", us}, {"threads", s_.threads}, {"precision", s_.precision}};
 
     powdem::write_history_csv(out_ / "history.csv", rows_, names_);
-    std::ofstream f(out_ / "summary.json");
-    f << j.dump(2) << '\n';
-    if (!f) throw std::runtime_error("cannot write '" + (out_ / "summary.json").string() + "'");
+    powdem::write_file_atomically(out_ / "summary.json", j.dump(2) + "\n");  // last: its presence means a complete run
 
     std::printf("\n%-11s %12s %9s %8s -> %-8s %12s %7s %8s\n", "stage", "rate 1/s", "steps", "D start", "D end", "P end MPa", "Z end", "wall s");
     for (const auto& r : reports_) {
