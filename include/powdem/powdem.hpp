@@ -66,9 +66,11 @@
 
 #include "powdem/packing/random_packing.hpp"
 
+#include "powdem/io/atomic_file.hpp"
 #include "powdem/io/checkpoint.hpp"
 #include "powdem/io/checkpoint_sections.hpp"
 #include "powdem/io/history_csv.hpp"
+#include "powdem/io/output_folder.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 
 #include "powdem/simulation/simulation.hpp"

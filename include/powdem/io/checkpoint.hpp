@@ -101,8 +101,8 @@
 #include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/core/types.hpp"
 #include "powdem/integrate/particles.hpp"
+#include "powdem/io/atomic_file.hpp"
 #include "powdem/io/checkpoint_sections.hpp"
-#include "powdem/io/detail/atomic_file.hpp"
 #include "powdem/io/detail/checkpoint_bytes.hpp"
 #include "powdem/neighbour/index_pair.hpp"
 
@@ -549,10 +549,11 @@ template <CheckpointState State>
 
 // Writes the checkpoint to a temporary file beside path, flushes it to disk and renames it over
 // path: whatever happens mid-write, path holds the previous checkpoint or the new one, whole.
-// I/O failures throw std::filesystem::filesystem_error (the previous file is then untouched).
+// I/O failures throw std::filesystem::filesystem_error naming path and the reason (the previous
+// file is then untouched; io/atomic_file.hpp).
 template <CheckpointState State>
 void save_checkpoint(const std::filesystem::path& path, const State& state, const CheckpointSections& sections = {}) {
-    detail::write_file_atomically(path, detail::encode_checkpoint(state, sections), "save_checkpoint");
+    write_file_atomically(path, detail::encode_checkpoint(state, sections));
 }
 
 // Reads the checkpoint in path; the file must hold exactly one checkpoint. A missing or unreadable

@@ -4,23 +4,21 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <ostream>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "powdem/analysis/observation.hpp"
+#include "powdem/io/atomic_file.hpp"
 
 namespace powdem {
 
-/// Writes rows to file as CSV with a header line; column `stage` is stage_names[row.stage].
-/// Stresses and strains with 9 significant digits, ratios with 6. Throws std::runtime_error if
-/// the file cannot be written or a row's stage has no name.
-inline void write_history_csv(const std::filesystem::path& file, std::span<const Observation> rows,
-                              std::span<const std::string> stage_names) {
-    std::ofstream out(file);
-    if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
+namespace detail {
+
+inline void write_history_rows(std::ostream& out, std::span<const Observation> rows,
+                               std::span<const std::string> stage_names) {
     out << "step,time,stage,strain_xx,strain_yy,strain_zz,strain_xy,strain_xz,strain_yz,"
            "stress_xx,stress_yy,stress_zz,stress_xy,stress_xz,stress_yz,mean_pressure,relative_density,coordination,"
            "elastic_contact_fraction,snapped_contacts,mean_radius_ratio,mean_adhesion_parameter,"
@@ -41,7 +39,19 @@ inline void write_history_csv(const std::filesystem::path& file, std::span<const
                       r.kinetic_energy_ratio, r.inertial_number);
         out << line;
     }
-    if (!out) throw std::runtime_error("error writing '" + file.string() + "'");
+}
+
+}  // namespace detail
+
+/// Writes rows to file as CSV with a header line; column `stage` is stage_names[row.stage].
+/// Stresses and strains with 9 significant digits, ratios with 6. The file is replaced
+/// atomically (write_file_atomically): a kill or a full disk leaves the previous file whole,
+/// never a truncated one. Throws std::runtime_error, before anything is written, if a row's stage
+/// has no name, and std::filesystem::filesystem_error (a std::runtime_error) naming the file and
+/// the reason if it cannot be written.
+inline void write_history_csv(const std::filesystem::path& file, std::span<const Observation> rows,
+                              std::span<const std::string> stage_names) {
+    write_file_atomically_with(file, [&](std::ostream& out) { detail::write_history_rows(out, rows, stage_names); });
 }
 
 }  // namespace powdem

@@ -11,19 +11,21 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <ostream>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "powdem/contact/normal_response.hpp"
+#include "powdem/io/atomic_file.hpp"
 
 namespace powdem {
 
 /// Writes dir/particles_<step>.vtk and dir/contacts_<step>.vtk (step: 12 digits) of sim (a
 /// Simulation: particles(), for_each_contact()); creates dir. `title` heads line 2 of each file.
-/// Throws std::runtime_error if a file cannot be written.
+/// Each file is replaced atomically (write_file_atomically). Throws std::runtime_error if dir
+/// cannot be created, std::filesystem::filesystem_error (a std::runtime_error) naming the file
+/// and the reason if a file cannot be written.
 template <class Sim>
 void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const std::string& title = "powdem") {
     std::error_code ec;
@@ -50,16 +52,16 @@ void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const 
         ++coordination[c.second];
     });
 
-    auto open = [&](const std::string& prefix) {
-        const auto file = dir / (prefix + name + ".vtk");
-        std::ofstream out(file);
-        if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
-        out.precision(9);
-        out << "# vtk DataFile Version 3.0\n" << title << " step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
-        return std::pair{std::move(out), file};
+    // Each file is built in memory and replaced atomically: a kill or a full disk never leaves a
+    // truncated snapshot for ParaView to choke on.
+    auto write = [&](const std::string& prefix, auto&& body) {
+        write_file_atomically_with(dir / (prefix + name + ".vtk"), [&](std::ostream& out) {
+            out.precision(9);
+            out << "# vtk DataFile Version 3.0\n" << title << " step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
+            body(out);
+        });
     };
-    {
-        auto [out, file] = open("particles_");
+    write("particles_", [&](std::ostream& out) {
         out << "POINTS " << n << " double\n";
         for (std::size_t i = 0; i < n; ++i) out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << '\n';
         out << "VERTICES " << n << ' ' << 2 * n << '\n';
@@ -74,10 +76,8 @@ void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const 
         for (std::size_t i = 0; i < n; ++i) out << p.velocity[i].x() << ' ' << p.velocity[i].y() << ' ' << p.velocity[i].z() << '\n';
         out << "VECTORS force double\n";
         for (std::size_t i = 0; i < n; ++i) out << p.force[i].x() << ' ' << p.force[i].y() << ' ' << p.force[i].z() << '\n';
-        if (!out) throw std::runtime_error("error writing '" + file.string() + "'");
-    }
-    {
-        auto [out, file] = open("contacts_");
+    });
+    write("contacts_", [&](std::ostream& out) {
         const std::size_t m = lines.size();
         out << "POINTS " << 2 * m << " double\n";
         for (const Line& l : lines) {
@@ -90,8 +90,7 @@ void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const 
         for (const Line& l : lines) out << l.normal_force << '\n';
         out << "SCALARS state int 1\nLOOKUP_TABLE default\n";
         for (const Line& l : lines) out << l.state << '\n';
-        if (!out) throw std::runtime_error("error writing '" + file.string() + "'");
-    }
+    });
 }
 
 }  // namespace powdem
