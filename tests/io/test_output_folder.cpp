@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -253,4 +254,58 @@ TEST_CASE("A claim removes the temporaries a killed run left", "[io][output_fold
     REQUIRE_FALSE(std::filesystem::exists(stale_vtk));
     REQUIRE(contents(live) == "being written");
     REQUIRE(contents(out / "checkpoint.ckpt") == "ckpt");
+}
+
+// The race the lock file's removal invites: a claimer opens the file, its holder removes it and
+// releases, the claimer's flock then succeeds on a file no longer at that path while a third
+// creates a new one. Four processes claiming and releasing in a loop never hold the folder
+// together: each holder creates a marker with O_EXCL, which fails if another holds it too.
+// Without the inode check after flock this failed in 8 of 12 runs (about 1 s each, 2 cores);
+// with it, in none of 20.
+TEST_CASE("Processes claiming one folder in a loop never hold it together", "[io][output_folder]") {
+    TempFolder dir;
+    const auto out = dir.path / "out";
+    std::filesystem::create_directories(out);
+    const auto marker = out / "holder";
+    constexpr int processes = 4, rounds = 4000;
+    int counts[2];
+    REQUIRE(::pipe(counts) == 0);
+    std::vector<pid_t> children;
+    for (int k = 0; k < processes; ++k) {
+        const pid_t child = ::fork();
+        if (child == 0) {
+            ::close(counts[0]);
+            int together = 0, held = 0;
+            for (int i = 0; i < rounds; ++i) {
+                try {
+                    const OutputFolder folder = OutputFolder::claim(out, run_options(FolderClaim::resume));
+                    ++held;
+                    const int fd = ::open(marker.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+                    if (fd < 0) {
+                        ++together;
+                    } else {
+                        ::close(fd);
+                        ::unlink(marker.c_str());
+                    }
+                } catch (const invalid_parameter&) {  // in use: try again
+                }
+            }
+            const int report[2] = {held, together};
+            (void)!::write(counts[1], report, sizeof report);
+            ::_exit(0);
+        }
+        children.push_back(child);
+    }
+    ::close(counts[1]);
+    int held = 0, together = 0, reports = 0;
+    for (int report[2]; ::read(counts[0], report, sizeof report) == static_cast<ssize_t>(sizeof report); ++reports) {
+        held += report[0];
+        together += report[1];
+    }
+    ::close(counts[0]);
+    for (const pid_t child : children) ::waitpid(child, nullptr, 0);
+    INFO(reports << " processes reported: " << held << " claims held, " << together << " of them shared with another holder");
+    REQUIRE(reports == processes);
+    REQUIRE(held > 0);
+    REQUIRE(together == 0);
 }

@@ -231,7 +231,10 @@ private:
             }
             lock_fd_ = fd;
             const std::string pid = std::to_string(detail::current_process_id()) + "\n";
-            if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<::ssize_t>(pid.size())) {
+            // Written over the previous holder's PID, then cut to length: a reader never sees an
+            // empty file once a PID has been written, and a mixed one fails lock_holder's check.
+            if (::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<::ssize_t>(pid.size()) ||
+                ::ftruncate(fd, static_cast<::off_t>(pid.size())) != 0) {
                 throw invalid_parameter(named + "cannot write in the folder (" + detail::os_reason(errno) + ")");
             }
             return;
