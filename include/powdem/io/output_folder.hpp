@@ -277,11 +277,13 @@ private:
         lock_fd_ = -1;
     }
 
-    // Removes the empty folders from dir up to top, which claim() created.
+    // Removes the empty folders from dir up to top, which claim() created; the inner ones may not
+    // exist (create_directories can fail half-way), a non-empty one stops it.
     static void remove_created(const std::filesystem::path& dir, const std::filesystem::path& top) {
         std::error_code ec;
         for (std::filesystem::path p = dir; !p.empty(); p = p.parent_path()) {
-            if (!std::filesystem::remove(p, ec) || p == top) break;
+            std::filesystem::remove(p, ec);
+            if (ec || p == top) break;
         }
     }
 
