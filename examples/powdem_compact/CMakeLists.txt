@@ -35,7 +35,9 @@ else()
   set(_compact_bin_dir "${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 configure_file(plot_compact.py "${_compact_bin_dir}/plot_compact.py" COPYONLY)
-configure_file(sweep.py "${_compact_bin_dir}/powdem-sweep" COPYONLY)
+# powdem-sweep is run as a program from the build tree, as when installed: it keeps the run bit.
+configure_file(sweep.py "${_compact_bin_dir}/powdem-sweep" COPYONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
 if(NOT TARGET powdem)
   include(GNUInstallDirs)
@@ -57,6 +59,19 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
              COMMAND "${_compact_python}" "${_checker}" ${_case} --exe "${_exe}"
                      --sweep "${CMAKE_CURRENT_SOURCE_DIR}/sweep.py" --dir "${_scratch}/${_case}")
     set_tests_properties(powdem_compact_${_case} PROPERTIES LABELS example TIMEOUT 900)
+  endforeach()
+endif()
+
+# powdem-sweep without a simulation (label `example`, seconds): check_sweep.py writes a fake
+# powdem-compact into its scratch folder and checks bad plans, broken summaries, failed jobs and the
+# run bit of the built powdem-sweep. The real quick sweep is powdem_compact_sweep above.
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  foreach(_case IN ITEMS bad_plan bad_folder run_bit broken_summary failed_job lost_compaction other_inputs)
+    add_test(NAME powdem_sweep_${_case}
+             COMMAND "${_compact_python}" "${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py" ${_case}
+                     --sweep "${CMAKE_CURRENT_SOURCE_DIR}/sweep.py" --built "${_compact_bin_dir}/powdem-sweep"
+                     --dir "${_scratch}/sweep_${_case}")
+    set_tests_properties(powdem_sweep_${_case} PROPERTIES LABELS example TIMEOUT 120)
   endforeach()
 endif()
 

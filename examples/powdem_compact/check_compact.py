@@ -283,6 +283,14 @@ def case_sweep(a):
     iso = {float(r["work_of_adhesion"]): r for r in rows if r["experiment"] == "isostatic" and float(r["hard_fraction"]) == 0}
     # Ten times the work of adhesion, ten times c-bar (Eq. 6 is linear in w) on the shared compaction.
     check(abs(float(iso[5.0]["cbar"]) / float(iso[0.5]["cbar"]) - 10) < 1e-9, "c-bar is linear in w on a shared compaction")
+    # The real tool's summaries count as done (every key the sweep reads, as it reads them): a second
+    # run plans no job and collects the same table.
+    r = subprocess.run([sys.executable, a.sweep, "run", "--exe", a.exe, "--out", str(out), "--set", "quick", "--particles", "150",
+                        "--jobs", "2"], capture_output=True, text=True)
+    check(r.returncode == 0 and (out / "jobs" / "compact.txt").read_text() == "" and (out / "jobs" / "unload.txt").read_text() == "",
+          f"a second run of the finished sweep plans no job ({r.stderr.strip()[-300:]})")
+    with open(out / "sweep.csv", newline="") as f:
+        check(list(csv.DictReader(f)) == rows, "and collects the same sweep.csv")
     if importable("matplotlib"):
         for name in ("fig5_springback.png", "fig7_radius_ratio.png", "fig8_tensile_strength.png", "fig10_axial_transverse.png",
                      "fig11_composite_springback.png"):
