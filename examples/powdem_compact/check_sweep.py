@@ -3,10 +3,11 @@
 
     check_sweep.py CASE --sweep sweep.py --built build/bin/powdem-sweep --dir SCRATCH
 
-A fake powdem-compact (a Python script written into SCRATCH) takes the sweep's job options and writes a
-summary.json with every key powdem-sweep reads, or fails on request (fake.json beside it). Like the real tool with output-folder protection, it refuses (exit 2) a
-folder that holds a run's files unless --force or --resume is given, and it logs each call, so a
-case can tell which jobs were rerun and how. The real quick sweep is check_compact.py's case_sweep.
+A fake powdem-compact (a Python script written into SCRATCH) takes the sweep's job options and writes
+a summary.json with every key powdem-sweep reads, or fails on request (the runs listed in fake.json
+beside it). Like the real tool with output-folder protection, it refuses (exit 2) a folder that
+holds a run's files unless --force or --resume is given, and it logs each call, so a case can tell
+which jobs were rerun and how. The real quick sweep is check_compact.py's case_sweep.
 """
 import argparse
 import csv
@@ -37,10 +38,16 @@ run = out.name
 with open(here / "calls.jsonl", "a") as f:
     f.write(json.dumps({"run": run, "argv": argv}) + "\n")
 failing = json.loads((here / "fake.json").read_text()) if (here / "fake.json").exists() else []
+
+def refuse(message):
+    print(f"powdem-compact: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 if out.is_dir() and any(out.iterdir()) and "--force" not in opt and "--resume" not in opt:
-    sys.exit(f"powdem-compact: --out {out} holds a run's files; --resume continues it, --force replaces it")
+    refuse(f"--out {out} holds a run's files; --resume continues it, --force replaces it")
 if "--from-compacted" in opt and not Path(opt["--from-compacted"]).is_file():
-    sys.exit(f"powdem-compact: --from-compacted: {opt['--from-compacted']} does not exist")
+    refuse(f"--from-compacted: {opt['--from-compacted']} does not exist")
 out.mkdir(parents=True, exist_ok=True)
 (out / "scene.toml").write_text("# fake\n")
 for step in range(1, 16):
@@ -209,7 +216,7 @@ def case_run_bit(a):
     check(os.access(built, os.X_OK), f"{built} is executable (os.access X_OK)")
     check(built.stat().st_mode & stat.S_IXUSR != 0, f"{built} has the owner's run bit ({stat.filemode(built.stat().st_mode)})")
     if built.is_file():
-        check(built.read_bytes() == Path(a.sweep).read_bytes(), "it is a copy of sweep.py")
+        check(built.read_bytes() == Path(a.sweep).read_bytes(), "it is a copy of sweep.py (cmake --build copies it again when stale)")
         r = subprocess.run([str(built), "--help"], capture_output=True, text=True) if os.access(built, os.X_OK) else None
         check(r is not None and r.returncode == 0 and "powdem-sweep" in r.stdout, "it runs as a program (its #! line)")
 
@@ -272,6 +279,15 @@ def case_broken_summary(a):
     check(len(s.rows()) == 5 and s.failed() == {}, "sweep.csv has all 5 runs, failed.json none")
     r = s.planned()
     check(r.returncode == 0 and s.calls() == [], "a finished sweep runs no job again")
+    # A plan of other densities into the folder, not run yet: the earlier runs stay in the table, the
+    # new jobs are reported without an exit status (no joblog has them).
+    r = s.planned("--densities", "0.8", command="plan")
+    r = s("collect")
+    check(r.returncode == 1 and [row["run"] for row in s.rows()] == QUICK_RUNS, "the runs of the earlier plan stay in sweep.csv")
+    failed = s.failed()
+    check(len(failed) == 4 and all("_D0.80_" in run and "no summary" in f["why"] and f["exit_status"] is None
+                                   for run, f in failed.items()), "the 4 jobs at D0 = 0.80 are not done, with no exit status")
+    check(r.stdout.count("exit status not recorded") == 4, "collect says their exit status is not recorded")
 
 
 def case_failed_job(a):
@@ -292,8 +308,8 @@ def case_failed_job(a):
     check(len(tail) == 10 and tail[-1] == "powdem-compact: fake divergence at step 1600" and tail[0] == "fake step 700",
           "the last 10 lines of its log")
     g = failed.get("isostatic_fig3_D0.75_f0_w5", {})
-    check(g.get("exit_status") == 1 and any("--from-compacted" in t for t in g.get("log_tail") or []),
-          "the job whose compaction failed: exit 1, its log naming --from-compacted")
+    check(g.get("exit_status") == 2 and any("--from-compacted" in t for t in g.get("log_tail") or []),
+          "the job whose compaction failed: exit 2, its log naming --from-compacted")
     check("powdem-compact: fake divergence at step 1600" in r.stdout and "exit status 3" in r.stdout, "run prints the report")
     check(len(s.rows()) == 3, "sweep.csv holds the 3 jobs that succeeded")
     r = s("collect")

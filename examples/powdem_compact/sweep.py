@@ -155,11 +155,15 @@ def write_atomically(path, text):
     """A reader never sees a half-written list, plan or table: write a temporary file, then rename."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "w", newline="") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)  # a full disk leaves the old file, not a stray temporary
+        raise
 
 
 # ---- the plan ----------------------------------------------------------------------------------
@@ -188,7 +192,7 @@ def plan_groups(args):
     if args.adhesion:
         adhesion = args.adhesion
     d = lambda d0: exact_text(d0, ".2f")
-    w = lambda w: exact_text(w, "g")
+    w = lambda x: exact_text(x, "g")
     groups = []
     for (name, e, sigma, r) in materials:
         rate = REFERENCE_RATE * REFERENCE_RADIUS / r
@@ -414,7 +418,7 @@ def row_of(run, j):
     row = {k: j.get(k) for k in FIELDS}
     worst = j["quasi_static_worst"]["unloading_above_0.1_p0"]
     row.update({"run": run, "unloading": inp["unloading"] if j["experiment"] == "closed-die" else "isostatic",
-                "material": run.split("_")[1], "youngs_modulus": inp["youngs_modulus"],
+                "material": (run.split("_") + [""])[1], "youngs_modulus": inp["youngs_modulus"],
                 "yield_stress": inp["yield_stress"], "radius": inp["radius"], "work_of_adhesion": inp["work_of_adhesion"],
                 "particles": inp["particles"], "seed": inp["seed"], "strain_rate": inp["strain_rate"],
                 "worst_inertial_number_unloading": worst["inertial_number"],
@@ -460,35 +464,42 @@ def collect(args):
         names = [j["run"] for j in plan]
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise BadInput(f"--out: {out / 'jobs' / 'plan.json'} is not a plan written by powdem-sweep ({e})")
+    # The runs of earlier plans into this folder (other densities, say) stay in the table, as before plan.json.
+    runs = out / "runs"
+    earlier = {d.name for d in runs.iterdir() if d.is_dir()} - set(names) if runs.is_dir() else set()
     exits = exit_statuses(out / "jobs")
     rows, failed = [], []
-    for run in sorted(names):  # by name, as the folders list
+    for run in sorted(set(names) | earlier):  # by name, as the folders list
         try:
-            rows.append(row_of(run, read_summary(out / "runs" / run / "summary.json")))
+            rows.append(row_of(run, read_summary(runs / run / "summary.json")))
         except BrokenSummary as e:
-            log = out / "runs" / f"{run}.log"
+            log = runs / f"{run}.log"
             exit_value, signal = exits.get(run, (None, None))
-            failed.append({"run": run, "why": str(e), "exit_status": exit_value, "signal": signal or None,
-                           "log": str(log), "log_tail": log_tail(log)})
+            failed.append({"run": run, "why": str(e), "planned": run not in earlier, "exit_status": exit_value,
+                           "signal": signal or None, "log": str(log), "log_tail": log_tail(log)})
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=FIELDS, lineterminator="\n")
     w.writeheader()
     w.writerows({k: ("" if v is None else v) for k, v in r.items()} for r in rows)
     write_atomically(out / "sweep.csv", buf.getvalue())
-    write_atomically(out / "failed.json", json.dumps({"planned": len(names), "done": len(rows), "failed": failed}, indent=1) + "\n")
-    print(f"powdem-sweep: {len(rows)} of {len(names)} jobs done -> {out / 'sweep.csv'}")
+    total = len(names) + len(earlier)
+    write_atomically(out / "failed.json", json.dumps({"planned": len(names), "earlier": len(earlier), "done": len(rows),
+                                                      "failed": failed}, indent=1) + "\n")
+    print(f"powdem-sweep: {len(rows)} of {total} jobs done ({len(earlier)} of earlier plans) -> {out / 'sweep.csv'}")
     lines = []
     for f in failed:
         status = ("exit status not recorded (no GNU parallel joblog for it)" if f["exit_status"] is None else
-                  f"exit status {f['exit_status']}" + (f", signal {f['signal']}" if f["signal"] else "") + " (joblog)")
-        lines.append(f"powdem-sweep: FAILED {f['run']}: {f['why']}; {status}")
+                  f"exit status {f['exit_status']}" + (f", signal {f['signal']}" if f["signal"] else "") + " (GNU parallel joblog)")
+        lines.append(f"powdem-sweep: FAILED {f['run']}: {f['why']}; {status}" +
+                     ("" if f["planned"] else "; not in jobs/plan.json (a run of an earlier plan: plan it again or remove it)"))
         if f["log_tail"] is None:
             lines.append(f"    no log: {f['log']}")
         else:
-            lines.append(f"    last {len(f['log_tail'])} lines of {f['log']}:")
+            n = len(f["log_tail"])
+            lines.append(f"    last {n} line{'s' if n != 1 else ''} of {f['log']}:")
             lines += ["    | " + t for t in f["log_tail"]]
     if failed:
-        lines.append(f"powdem-sweep: {len(failed)} of {len(names)} jobs failed (listed in {out / 'failed.json'}); "
+        lines.append(f"powdem-sweep: {len(failed)} of {total} jobs failed (listed in {out / 'failed.json'}); "
                      f"`powdem-sweep run` with the same options reruns them")
         print("\n".join(lines), flush=True)
     return rows, failed
