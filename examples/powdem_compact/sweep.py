@@ -710,15 +710,16 @@ def main():
     p.add_argument("--set", choices=["paper", "quick"], default="paper")
     p.add_argument("--experiments", type=experiment_set, default=set(EXPERIMENTS),
                    help="with --set paper: which of isostatic,closed-die,composite (isostatic always runs)")
-    p.add_argument("--particles", type=integer_in(20, 2_000_000), default=400)
-    p.add_argument("--seed", type=integer_in(0, 2**64 - 1, "a non-negative integer below 2^64"), default=1)
+    p.add_argument("--particles", type=integer_in(20, 2_000_000), default=400, help="particles per run, in [20, 2000000]")
+    p.add_argument("--seed", type=integer_in(0, 2**64 - 1, "a non-negative integer below 2^64"), default=1,
+                   help="seed of every run's packing, a non-negative integer")
     p.add_argument("--densities", type=number_list(0.64, 0.97, False),
                    help="comma-separated D0 list overriding the set's, each in [0.64, 0.97]")
     p.add_argument("--adhesion", type=number_list(0, 1e4, True, " J/m^2", " (w = 0 assembles another law, whose compacted "
                                                                          "state cannot be shared: run it with powdem-compact)"),
                    help="comma-separated w list overriding the set's, each in (0, 1e4] J/m^2")
     p.add_argument("--extra", type=extra_options, help="more powdem-compact options for every job, one string")
-    p.add_argument("--jobs", type=integer_in(1), default=os.cpu_count() or 2, help="parallel jobs (run)")
+    p.add_argument("--jobs", type=integer_in(1), default=os.cpu_count() or 2, help="parallel jobs (run), >= 1")
     p.add_argument("--sshloginfile", help="GNU parallel --sshloginfile: run on these hosts (shared folder)")
     try:
         args = p.parse_args()
