@@ -6,7 +6,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -255,12 +257,30 @@ TEST_CASE("Scene file on disk: missing, a folder, too large; otherwise read with
 TEST_CASE("Scene file: a deeply dotted key or table header is refused, not a crash", "[tools][scene-file]") {
     // toml++ limits the nesting of arrays and inline tables, not of dotted keys: each '.a' is one
     // more level of tables. 40 000 levels is an 80 KB file, far under the size limit; a scene has
-    // flat keys, so any such file may be refused, with a message instead of a stack overflow.
+    // flat keys, so any such file may be refused, with its place instead of a stack overflow.
     for (const int levels : {40000, 500000}) {
         std::string dotted = "friction";
         for (int i = 0; i < levels; ++i) dotted += ".a";
         INFO("levels " << levels);
-        REQUIRE_THAT(refused_scene(dotted + " = 1\n"), Contains("friction"));
-        REQUIRE_THAT(refused_scene("[" + dotted + "]\n"), Contains("friction"));
+        REQUIRE(starts_with(refused_scene(dotted + " = 1\n"), "s.toml:1:"));
+        REQUIRE(starts_with(refused_scene("[" + dotted + "]\n"), "s.toml:1:"));
+    }
+}
+
+TEST_CASE("Scene file and command line agree on every number", "[tools][scene-file]") {
+    // The same text, typed as `--scale TEXT` or written `scale = TEXT`, is refused by both or
+    // gives the same bits from both (texts valid as TOML numbers only).
+    for (const std::string text : {"0.1", "-0.0", "1e308", "1e309", "-1e309", "5e-324", "2.5e-320", "1e-400", "-1e-400",
+                                   "4.9e-325", "inf", "-inf", "nan", "1.7976931348623157e308", "1.7976931348623159e308"}) {
+        INFO("text " << text);
+        double from_line = 0;
+        const auto line = refusal([&] { from_line = parse_real(text, "--scale", RealRange{}); });
+        Scene s;
+        const ParameterTable t = make_table(s);
+        const auto file = refusal([&] { read_scene_text("scale = " + text + "\n", "s.toml", t); });
+        INFO("command line: " << line.value_or(format_readable(from_line)));
+        INFO("scene file: " << file.value_or(format_readable(s.scale)));
+        REQUIRE(line.has_value() == file.has_value());
+        if (!line) REQUIRE(std::bit_cast<std::uint64_t>(from_line) == std::bit_cast<std::uint64_t>(s.scale));
     }
 }
