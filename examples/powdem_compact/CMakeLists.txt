@@ -76,6 +76,17 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
   endforeach()
 endif()
 
+# The reliability review's findings, one check each (label example; seconds): values, scene
+# files and output folders (check_reliability.py).
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  foreach(_case IN ITEMS values scene_file folder)
+    add_test(NAME powdem_compact_reliability_${_case}
+             COMMAND "${_compact_python}" "${CMAKE_CURRENT_SOURCE_DIR}/check_reliability.py" ${_case} --exe "${_exe}"
+                     --dir "${_scratch}/reliability_${_case}")
+    set_tests_properties(powdem_compact_reliability_${_case} PROPERTIES LABELS example TIMEOUT 900)
+  endforeach()
+endif()
+
 # The convergence study of docs/validation.md at a small size (label validation): the script, its
 # GNU parallel path and its tables; the full study is `convergence.py` without --quick.
 if(POWDEM_BUILD_TESTS OR BUILD_TESTING)

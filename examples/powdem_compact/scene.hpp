@@ -110,7 +110,7 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
         .integer("particles", s.particles, std::size_t{20}, std::size_t{2'000'000}, "number of particles")
         .real("initial-density", s.initial_density, RealRange::closed(0.05, 0.38), "relative density of the random loose packing")
         .real("relative-density", s.relative_density, RealRange::closed(0.64, 0.97), "D0 reached by compaction (the paper: 0.70-0.95)")
-        .integer("seed", s.seed, std::uint64_t{0}, std::numeric_limits<std::uint64_t>::max(), "seed of the random packing")
+        .integer("seed", s.seed, std::uint64_t{0}, std::uint64_t(std::numeric_limits<std::int64_t>::max()), "seed of the random packing")
         .real("youngs-modulus", s.youngs_modulus, RealRange::closed(1e3, 1e15), "E of the soft particles, Pa")
         .real("poisson-ratio", s.poisson_ratio, RealRange::closed(0, 0.4999), "nu of all particles")
         .real("yield-stress", s.yield_stress, RealRange::closed(1, inf), "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")

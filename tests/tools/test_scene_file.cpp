@@ -267,6 +267,29 @@ TEST_CASE("Scene file: a deeply dotted key or table header is refused, not a cra
     }
 }
 
+TEST_CASE("Scene file: dotted keys hidden in inline tables or after multi-line strings are still refused", "[tools][scene-file]") {
+    // The pre-scan must track where keys stand: inside an inline table, after a multi-line string
+    // holding brackets and quotes (which a line-by-line scan would take for an open array), and
+    // for quoted parts. A value's dots (floats, paths) are not keys and are never counted.
+    std::string deep = "a", quoted_deep = "\"a\"";
+    for (int i = 0; i < 40000; ++i) deep += ".a", quoted_deep += ".\"a\"";
+    for (const std::string& text : {"x = {" + deep + " = 1}\n", "x = {b = 1, " + deep + " = 1}\n",
+                                    "python = \"\"\"\ny = [\n\"\"\"\n" + deep + " = 1\n", "python = '''\n[\n'''\n" + deep + " = 1\n",
+                                    quoted_deep + " = 1\n", "x = [1, {" + deep + " = 2}]\n"}) {
+        INFO("text starts " << text.substr(0, 40));
+        REQUIRE(starts_with(refused_scene(text), "s.toml:"));
+    }
+    // A thousand floats on one line are a value: refused for what they are, not as nested keys.
+    std::string floats = "friction = [";
+    for (int i = 0; i < 1000; ++i) floats += "1.5, ";
+    REQUIRE_THAT(refused_scene(floats + "2.5]\n"), Contains("expected a number"));
+}
+
+TEST_CASE("Scene file: the first bad line in the file is the one reported", "[tools][scene-file]") {
+    // toml::table iterates its keys sorted by name; the reader goes in file order instead.
+    REQUIRE(starts_with(refused_scene("zzz-unknown = 1\naaa-unknown = 2\n"), "s.toml:1:1: zzz-unknown"));
+}
+
 TEST_CASE("Scene file and command line agree on every number", "[tools][scene-file]") {
     // The same text, typed as `--scale TEXT` or written `scale = TEXT`, is refused by both or
     // gives the same bits from both (texts valid as TOML numbers only).

@@ -91,6 +91,25 @@ inline std::filesystem::path inside(const std::filesystem::path& folder, std::st
 
 }  // namespace detail
 
+/// Before any compute, proves that OutputFolder::claim could create `folder` or write into it:
+/// an existing folder must take a new file, a missing one its nearest existing ancestor (nothing
+/// is created). Throws invalid_parameter naming `option`, the folder and the reason.
+inline void require_creatable_folder(const std::filesystem::path& folder, std::string_view option) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path existing = folder.empty() ? fs::path(".") : folder;
+    while (!fs::exists(existing, ec) && existing.has_parent_path() && existing.parent_path() != existing) {
+        existing = existing.parent_path();
+    }
+    if (!fs::exists(existing, ec)) existing = ".";
+    const std::string named = std::string(option) + " '" + folder.string() + "': ";
+    if (!fs::is_directory(existing, ec)) throw invalid_parameter(named + "'" + existing.string() + "' is not a folder");
+    if (const int error = detail::probe_file_creation(existing / ".powdem.probe"); error != 0) {
+        throw invalid_parameter(named + (existing == folder ? std::string("cannot write into it (") : "cannot create it in '" + existing.string() + "' (") +
+                                std::generic_category().message(error) + ")");
+    }
+}
+
 /// An output folder claimed by this process until destruction. Move-only.
 ///
 /// The lock is `<folder>/.powdem.lock`, held with flock(LOCK_EX | LOCK_NB) and holding its

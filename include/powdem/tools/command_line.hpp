@@ -25,7 +25,7 @@ public:
             const std::string help = p.help + (p.kind == ParameterKind::flag || p.kind == ParameterKind::text ? "" : " [" + p.allowed + "]");
             CLI::Option* option = nullptr;
             if (p.kind == ParameterKind::flag) {
-                option = app.add_flag("--" + p.name, help);
+                option = app.add_flag("--" + p.name, help)->disable_flag_override();  // "--quiet=false" is an error, not true
             } else {
                 option = app.add_option("--" + p.name, CLI::callback_t{}, help);
                 option->type_name(type_name(p.kind))->default_str(default_text(p));

@@ -60,6 +60,26 @@ inline std::string toml_string(std::string_view s) {
     return out + "\"";
 }
 
+// Well-formed UTF-8: no stray continuation byte, no overlong form, no surrogate, nothing above U+10FFFF.
+inline bool is_utf8(std::string_view s) {
+    std::size_t i = 0;
+    while (i < s.size()) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+        if (extra < 0 || i + std::size_t(extra) >= s.size()) return false;
+        std::uint32_t code = extra == 0 ? c : extra == 1 ? (c & 0x1Fu) : extra == 2 ? (c & 0x0Fu) : (c & 0x07u);
+        for (int k = 1; k <= extra; ++k) {
+            const auto next = static_cast<unsigned char>(s[i + std::size_t(k)]);
+            if ((next >> 6) != 0x2) return false;
+            code = (code << 6) | (next & 0x3Fu);
+        }
+        static constexpr std::uint32_t smallest[] = {0, 0x80, 0x800, 0x10000};
+        if (code < smallest[extra] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+        i += std::size_t(extra) + 1;
+    }
+    return true;
+}
+
 inline std::string toml_real(double v) {
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
     std::string s = format_readable(v);
@@ -85,6 +105,11 @@ public:
     /// An integer parameter in [lo, hi], parsed as decimal.
     template <std::integral I>
     ParameterTable& integer(std::string name, I& value, I lo, I hi, std::string help) {
+        // A TOML integer is a signed 64-bit number: a larger bound could not be written back.
+        if (std::uintmax_t(hi) > std::uintmax_t(std::numeric_limits<std::int64_t>::max()) && hi > 0) {
+            throw invalid_parameter("powdem: ParameterTable: '" + name + "': the upper bound " + std::to_string(hi) +
+                                    " is above what a scene file can hold (2^63 - 1)");
+        }
         const std::string allowed = "integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
         return add({std::move(name), ParameterKind::integer, std::move(help), allowed, true,
                     [&value, lo, hi](std::string_view text, std::string_view where) { value = parse_integer<I>(text, where, lo, hi); },
@@ -111,11 +136,13 @@ public:
         return add({std::move(name), ParameterKind::text, std::move(help), "text", true,
                     [&value](std::string_view text, std::string_view where) {
                         for (const char ch : text) {
-                            if (static_cast<unsigned char>(ch) < 0x20) {
+                            if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
                                 throw invalid_parameter(std::string(where) + ": the text holds a control character (code " +
                                                         std::to_string(int(static_cast<unsigned char>(ch))) + ")");
                             }
                         }
+                        // A scene file is UTF-8 (TOML): other bytes could not be written back into one.
+                        if (!detail::is_utf8(text)) throw invalid_parameter(std::string(where) + ": the text is not valid UTF-8");
                         value = std::string(text);
                     },
                     [&value] { return detail::toml_string(value); }});
@@ -135,6 +162,7 @@ public:
 
     /// Marks the last registered parameter as run control: not part of the resolved scene.
     ParameterTable& not_in_scene() {
+        if (entries_.empty()) throw invalid_parameter("powdem: ParameterTable::not_in_scene: no parameter registered yet");
         entries_.back().in_scene = false;
         return *this;
     }

@@ -7,6 +7,7 @@
 /// a string for a number) or a value outside its range; files above a size limit are refused
 /// before they are read.
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +16,8 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -88,6 +91,63 @@ inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::st
     return false;
 }
 
+// toml++ nests one table per part of a dotted key (`a.b.c = 1`, `[a.b.c]`) with no limit, and
+// tens of thousands of parts overflow the stack. A scene is flat, so a key of more than a few
+// dozen parts is refused before the parser sees it. This scan knows just enough TOML for that:
+// strings (one- and three-quote, basic and literal), comments, and where keys stand (a line's
+// start, a table header, after '{' or ',' in an inline table) as opposed to values.
+inline void refuse_deep_keys(std::string_view text, std::string_view source) {
+    constexpr int parts_limit = 64;
+    std::size_t line = 1, line_start = 0;
+    std::vector<char> nest;  // the arrays '[' and inline tables '{' a value is inside
+    bool in_key = true;
+    int dots = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char ch = text[i];
+        if (ch == '\n') {
+            ++line;
+            line_start = i + 1;
+            if (nest.empty()) in_key = true, dots = 0;
+        } else if (ch == '#') {
+            const std::size_t end = text.find('\n', i);
+            if (end == std::string_view::npos) break;
+            i = end - 1;  // the newline is handled next
+        } else if (ch == '"' || ch == '\'') {
+            const bool triple = text.compare(i, 3, std::string(3, ch)) == 0;
+            std::size_t j = i + (triple ? 3 : 1);
+            while (j < text.size()) {
+                if (ch == '"' && text[j] == '\\') {
+                    j += 2;
+                    continue;
+                }
+                if (text[j] == '\n') {
+                    if (!triple) break;  // an unterminated string: the parser reports it
+                    ++line;
+                    line_start = j + 1;
+                }
+                if (triple ? text.compare(j, 3, std::string(3, ch)) == 0 : text[j] == ch) break;
+                ++j;
+            }
+            i = (j < text.size() && text[j] == '\n') ? j - 1 : j + (triple ? 2 : 0);
+        } else if (in_key) {
+            if (ch == '.' && ++dots > parts_limit) {
+                throw invalid_parameter(std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(i - line_start + 1) +
+                                        ": a key of more than " + std::to_string(parts_limit) +
+                                        " dotted parts: a scene holds flat `name = value` lines");
+            }
+            if (ch == '=') in_key = false, dots = 0;
+            if (ch == '}' && !nest.empty()) nest.pop_back(), in_key = false;  // an empty inline table
+        } else if (ch == '[' || ch == '{') {
+            nest.push_back(ch);
+            if (ch == '{') in_key = true, dots = 0;
+        } else if ((ch == ']' || ch == '}') && !nest.empty()) {
+            nest.pop_back();
+        } else if (ch == ',' && !nest.empty() && nest.back() == '{') {
+            in_key = true, dots = 0;
+        }
+    }
+}
+
 }  // namespace detail
 
 /// Reads a scene from text into table; source names it in messages (a path, or "<scene>").
@@ -98,13 +158,23 @@ inline void read_scene_text(std::string_view text, std::string_view source, cons
         throw invalid_parameter(std::string(source) + ": the scene file is " + std::to_string(text.size()) +
                                 " bytes, above the limit of " + std::to_string(size_limit) + " bytes");
     }
+    detail::refuse_deep_keys(text, source);
     toml::table root;
     try {
         root = toml::parse(text, source);
     } catch (const toml::parse_error& e) {
         throw invalid_parameter(detail::scene_place(source, e.source()) + ": " + std::string(e.description()));
     }
-    for (const auto& [key, node] : root) {
+    // In the file's order (toml::table is sorted by key): the first bad line is the one reported.
+    std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+    for (const auto& [key, node] : root) entries.emplace_back(&key, &node);
+    std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+        const auto &x = a.first->source().begin, &y = b.first->source().begin;
+        return x.line != y.line ? x.line < y.line : x.column < y.column;
+    });
+    for (const auto& [key_pointer, node_pointer] : entries) {
+        const toml::key& key = *key_pointer;
+        const toml::node& node = *node_pointer;
         const std::string where = detail::scene_place(source, key.source()) + ": " + std::string(key.str());
         const Parameter* p = table.find(key.str());
         if (p == nullptr) {

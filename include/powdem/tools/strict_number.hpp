@@ -7,6 +7,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <concepts>
 #include <limits>
 #include <string>
@@ -97,9 +98,13 @@ inline bool equals_ignoring_case(std::string_view a, std::string_view b) {
         // from_chars would read "nan" and "inf" too: only digits, '.', and an exponent may start here.
         const bool starts_like_a_number = !body.empty() && ((body.front() >= '0' && body.front() <= '9') || body.front() == '.');
         if (!starts_like_a_number) detail::refuse_number(option, text, "is not a number", range.describe());
-        const auto [end, error] = std::from_chars(body.data(), body.data() + body.size(), value, std::chars_format::general);
-        if (error == std::errc::result_out_of_range) {
-            detail::refuse_number(option, text, "is beyond the range of a double", range.describe());
+        auto [end, error] = std::from_chars(body.data(), body.data() + body.size(), value, std::chars_format::general);
+        if (error == std::errc::result_out_of_range && end == body.data() + body.size()) {
+            // Too large, or too small: a value below the smallest double reads as the nearest one
+            // (0 or a subnormal), as a TOML parser reads it, so a scene file and the command line agree.
+            value = std::strtod(std::string(body).c_str(), nullptr);
+            if (std::isinf(value)) detail::refuse_number(option, text, "is beyond the range of a double", range.describe());
+            error = std::errc{};
         }
         if (error != std::errc{} || end != body.data() + body.size()) {
             detail::refuse_number(option, text, "is not a number", range.describe());
@@ -118,7 +123,10 @@ template <std::integral I>
                               I hi = std::numeric_limits<I>::max()) {
     const std::string range = "integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     std::string_view body = detail::trim_blanks(text);
-    if (!body.empty() && body.front() == '+') body.remove_prefix(1);
+    if (!body.empty() && body.front() == '+') {
+        body.remove_prefix(1);
+        if (!body.empty() && body.front() == '-') detail::refuse_number(option, text, "is not a decimal integer", range);
+    }
     const bool digits_only = !body.empty() && body.find_first_not_of("0123456789", body.front() == '-' ? 1 : 0) == std::string_view::npos &&
                              body != "-";
     if (!digits_only) detail::refuse_number(option, text, "is not a decimal integer", range);
