@@ -22,7 +22,7 @@ public:
     /// Registers `--name` on app for every parameter of table (which must outlive this object).
     ParameterOptions(CLI::App& app, const ParameterTable& table) {
         for (const Parameter& p : table.parameters()) {
-            const std::string help = p.help + (p.kind == ParameterKind::flag || p.kind == ParameterKind::text ? "" : " [" + p.allowed + "]");
+            const std::string help = p.help + (p.kind == ParameterKind::flag || p.kind == ParameterKind::text ? "" : "; allowed: " + p.allowed);
             CLI::Option* option = nullptr;
             if (p.kind == ParameterKind::flag) {
                 option = app.add_flag("--" + p.name, help)->disable_flag_override();  // "--quiet=false" is an error, not true
