@@ -80,15 +80,20 @@ if((POWDEM_BUILD_TESTS OR BUILD_TESTING) AND EXISTS "${_contact_curve_test_dir}/
                    --expect-states "elastic,plastic,unloading,plastic,unloading,detached,reformed,detached")
   set_tests_properties(contact_curve_partial_check PROPERTIES FIXTURES_REQUIRED contact_curve_partial_output)
 
-  # Bad arguments exit with 2 and name the option; other laws and materials run and are right.
+  # Bad arguments exit with 2, name the option and its range, and write nothing; other laws and
+  # materials run and are right.
   add_test(NAME contact_curve_bad_arguments
            COMMAND "${CONTACT_CURVE_PYTHON}" "${_checker}" bad-arguments --exe "$<TARGET_FILE:contact_curve>"
                    --dir "${_scratch}/bad-arguments")
+  # Both ends of every option's documented range run and give finite curves.
+  add_test(NAME contact_curve_range_ends
+           COMMAND "${CONTACT_CURVE_PYTHON}" "${_checker}" range-ends --exe "$<TARGET_FILE:contact_curve>"
+                   --dir "${_scratch}/range-ends")
   add_test(NAME contact_curve_variants
            COMMAND "${CONTACT_CURVE_PYTHON}" "${_checker}" variants --exe "$<TARGET_FILE:contact_curve>"
                    --dir "${_scratch}/variants")
 
   set_tests_properties(contact_curve_default contact_curve_default_check contact_curve_partial
-                       contact_curve_partial_check contact_curve_bad_arguments contact_curve_variants
+                       contact_curve_partial_check contact_curve_bad_arguments contact_curve_range_ends contact_curve_variants
                        PROPERTIES LABELS example TIMEOUT 300)
 endif()

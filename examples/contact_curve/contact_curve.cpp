@@ -13,7 +13,10 @@
 // powdem::harness drives the law: --points steps per segment, plus the branch's sample_overlaps
 // going down an adhesive branch (its tensile part is a few 1e-4 of h0 wide), a point either side
 // of the re-touch from a detached state, and --points/4 over the Hertz range when loading.
-// Exit codes: 0 success (also when only the plot failed, unless --plot); 1 run-time failure; 2 bad arguments.
+// Every option is parsed strictly, in a documented range (options.hpp). The CSV files are written
+// once the whole curve is computed and finite, each through a temporary and a rename.
+// Exit codes: 0 success (also when only the plot failed, unless --plot); 1 run-time failure (also a
+// curve with a non-finite number: nothing is written, the message says where); 2 bad arguments.
 
 #include <algorithm>
 #include <cmath>
@@ -24,8 +27,10 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <random>
 #include <ranges>
 #include <span>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -42,13 +47,11 @@
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/core/error.hpp"
+#include "powdem/tools/command_line.hpp"
+#include "powdem/tools/strict_number.hpp"
 
+#include "options.hpp"
 #include "plot_script.hpp"
-
-// Set by CMakeLists.txt; the fallback keeps a hand build (g++ contact_curve.cpp) working.
-#ifndef CONTACT_CURVE_PYTHON
-#define CONTACT_CURVE_PYTHON "/usr/bin/python3"
-#endif
 
 namespace {
 
@@ -60,80 +63,12 @@ using Pair = powdem::PairProperties<double>;
 using Loading = powdem::PlasticSimilarity<double>;
 using History = powdem::ElasticPlasticHistory<double>;
 using Branch = powdem::UnloadingBranch<double>;
+using namespace contact_curve;  // Options, usage_error, Waypoint, parse_path, split_list, ranges
 
 enum ExitCode { exit_ok = 0, exit_failure = 1, exit_usage = 2 };
 
-// A bad command-line argument: reported with the option it came from, exit code 2.
-struct usage_error : std::runtime_error { using std::runtime_error::runtime_error; };
-
-struct Options {
-    double radius_1 = 150e-6;
-    double radius_2 = 150e-6;
-    powdem::Material<double> material_1 = powdem::fig3_material<double>();
-    powdem::Material<double> material_2 = powdem::fig3_material<double>();
-    double work_of_adhesion = powdem::fig3_material<double>().work_of_adhesion;
-    double similarity_constant = Loading::default_similarity_constant;
-    std::string law = "paper";  // as on the command line
-    double max_indentation = 0.15;  // h0 / R_1
-    std::vector<std::string> path{"0", "1", "sep"};  // --path split at its commas
-    int points = 200;
-    std::vector<std::string> fig2_c{"0.01", "0.1"};  // --fig2-c split at its commas
-    std::string out_dir = ".";
-    bool no_plot = false;
-    bool require_plot = false;
-    std::string python = CONTACT_CURVE_PYTHON;
-    std::string plot_script;
-};
-
 const std::map<std::string, AdhesionModel> laws{
     {"paper", AdhesionModel::paper}, {"consistent", AdhesionModel::displacement_consistent}, {"none", AdhesionModel::none}};
-
-// --path's waypoints in units of the reference indentation h0; nullopt for "sep": an overlap just
-// past the separation of the branch the contact is on when the path reaches it.
-using Waypoint = std::optional<double>;
-
-// An item of a comma list as a number: std::strtod rounds to the nearest double (CLI11's strtold
-// and cast can be an ulp off), as the lists always were read.
-std::optional<double> to_number(const std::string& item) {
-    const std::string t = CLI::detail::trim_copy(item);
-    char* end = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
-    return !t.empty() && end == t.c_str() + t.size() ? std::optional(v) : std::nullopt;
-}
-
-std::vector<Waypoint> parse_path(const std::vector<std::string>& items, const std::string& text) {
-    if (items.size() < 2) throw usage_error("--path = \"" + text + "\": needs at least 2 comma-separated waypoints (in units of h0)");
-    std::vector<Waypoint> path;
-    for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string t = CLI::detail::trim_copy(items[i]);
-        if (t == "sep" || t == "separation") {
-            if (i == 0) throw usage_error("--path = \"" + text + "\": the first waypoint must be a number, not '" + t + "'");
-            path.push_back(std::nullopt);
-        } else if (const auto v = to_number(t); v && std::isfinite(*v)) {
-            path.push_back(v);
-        } else {
-            throw usage_error("--path = \"" + text + "\": waypoint " + std::to_string(i + 1) + " ('" + t +
-                              "') is neither a finite number (h/h0) nor 'sep'");
-        }
-    }
-    return path;
-}
-
-// Rethrows a powdem parameter error as a usage error that also names the command-line option.
-[[noreturn]] void rethrow_as_option_error(const powdem::invalid_parameter& e, int particle) {
-    const std::string what = e.what();
-    const std::string n = std::to_string(particle);
-    const std::pair<const char*, std::string> fields[] = {
-        {"youngs_modulus", "--youngs-modulus-" + n}, {"poisson_ratio", "--poisson-ratio-" + n}, {"yield_stress", "--yield-stress-" + n},
-        {"work_of_adhesion", "--work-of-adhesion"}, {"radius_p", "--radius-1"}, {"radius_q", "--radius-2"},
-        {"similarity_constant", "--similarity-constant"}, {"max_indentation", "--max-indentation"}, {"fig2_c", "--fig2-c"}};
-    for (const auto& [field, option] : fields) {
-        if (what.find(std::string("powdem: ") + field + " =") != std::string::npos) {
-            throw usage_error("invalid value for " + option + ": " + what);
-        }
-    }
-    throw usage_error(what);
-}
 
 // ---------------------------------------------------------------------------------------------
 // Driving the law along the path
@@ -197,40 +132,74 @@ Driven drive_path(const std::vector<Waypoint>& waypoints, const Options& o, cons
 // ---------------------------------------------------------------------------------------------
 // Output
 
-std::ofstream open_csv(const fs::path& file, const char* header) {
-    std::ofstream out(file);
-    if (!out) throw std::runtime_error("cannot open '" + file.string() + "' for writing");
+// A CSV is built in memory and written only once it is whole and finite: through a temporary
+// beside the file and a rename, so a failed or killed run leaves the previous file or none.
+std::ostringstream begin_csv(const char* header) {
+    std::ostringstream out;
     out.precision(std::numeric_limits<double>::max_digits10);
     out << header << '\n';
     return out;
 }
 
-void close_csv(std::ofstream& out, const fs::path& file) {
-    out.close();
-    if (!out) throw std::runtime_error("error while writing '" + file.string() + "'");
+void write_atomically(const fs::path& file, const std::string& text) {
+    fs::path tmp = file;
+    tmp.replace_filename("." + file.filename().string() + ".partial-" + std::to_string(std::random_device{}()));
+    std::ofstream(tmp, std::ios::binary) << text;  // a temporary stream: flushed and closed here
+    std::error_code ec;
+    if (fs::file_size(tmp, ec) != text.size() || ec) {
+        fs::remove(tmp, ec);
+        throw std::runtime_error("cannot write '" + file.string() + "' (a previous file is untouched)");
+    }
+    fs::rename(tmp, file, ec);
+    if (ec) {
+        const std::string why = ec.message();
+        fs::remove(tmp, ec);
+        throw std::runtime_error("cannot write '" + file.string() + "': " + why + " (a previous file is untouched)");
+    }
 }
 
-void write_contact_csv(const fs::path& file, const std::vector<Row>& rows, double h0, double n0, double a0) {
-    auto out = open_csv(file, "h,N,a,state,h_over_h0,N_over_N0,x,segment");
+// Where the curve holds a number that is not finite, e.g. "path point 12 (segment 2, h = 1e-05 m):
+// N/N0 = +inf"; empty if every number is finite.
+std::string first_non_finite(const std::vector<Row>& rows, double h0, double n0, double a0) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto& r = rows[i].sample;
+        const std::pair<const char*, double> values[] = {{"h", r.overlap},          {"N", r.force},
+                                                         {"a", r.contact_radius},   {"h/h0", r.overlap / h0},
+                                                         {"N/N0", r.force / n0},    {"x = a/a0", r.contact_radius / a0}};
+        for (const auto& [name, v] : values) {
+            if (std::isfinite(v)) continue;
+            return "path point " + std::to_string(i + 1) + " (segment " + std::to_string(rows[i].segment) + ", h = " +
+                   powdem::format_readable(r.overlap) + " m): " + name + " = " + powdem::format_readable(v);
+        }
+    }
+    return {};
+}
+
+std::string contact_csv(const std::vector<Row>& rows, double h0, double n0, double a0) {
+    auto out = begin_csv("h,N,a,state,h_over_h0,N_over_N0,x,segment");
     for (const auto& [r, segment] : rows) {
         out << r.overlap << ',' << r.force << ',' << r.contact_radius << ',' << powdem::to_string(r.state) << ','
             << r.overlap / h0 << ',' << r.force / n0 << ',' << r.contact_radius / a0 << ',' << segment << '\n';
     }
-    close_csv(out, file);
+    return out.str();
 }
 
 // Fig. 2 (Eq. 12 against Eq. 10) for c = 0 and each c of --fig2-c, each curve down to its snap.
-void write_fig2_csv(const fs::path& file, std::vector<double> cs, int points) {
-    auto out = open_csv(file, "c,x,hu_over_hu0,N_over_N0,snap");
+std::string fig2_csv(std::vector<double> cs, int points) {
+    auto out = begin_csv("c,x,hu_over_hu0,N_over_N0,snap");
     if (std::find(cs.begin(), cs.end(), 0.0) == cs.end()) cs.insert(cs.begin(), 0.0);  // cohesionless reference
     for (const double c : cs) {
         const auto curve = powdem::normalised_unloading_curve(c, points);
         for (const auto& p : curve) {
+            if (!std::isfinite(p.radius_ratio + p.recovered_ratio + p.load_ratio)) {
+                throw std::runtime_error("the Fig. 2 curve of c = " + powdem::format_readable(c) + " is not finite at x = " +
+                                         powdem::format_readable(p.radius_ratio) + "; nothing written");
+            }
             out << c << ',' << p.radius_ratio << ',' << p.recovered_ratio << ',' << p.load_ratio << ','
                 << (c > 0 && &p == &curve.back() ? 1 : 0) << '\n';  // the last point is the snap
         }
     }
-    close_csv(out, file);
+    return out.str();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -307,38 +276,18 @@ void print_branch_summary(const Branch& b, const Pair& pair, const std::vector<R
 // ---------------------------------------------------------------------------------------------
 
 int run(const Options& o, bool paper_contact, const char* argv0) {
-    // Validate everything first, naming the option of every bad value.
-    Pair pair;
-    std::optional<Loading> loading_storage;
-    const std::string fig2_text = CLI::detail::join(o.fig2_c);
+    // Every option is in its range (main); what remains is what combines several of them.
+    powdem::validate(o.material_1);
+    powdem::validate(o.material_2);
+    const Pair pair = powdem::make_pair_properties(o.material_1, o.radius_1, o.material_2, o.radius_2, o.work_of_adhesion);
+    const Loading loading(o.similarity_constant);
     std::vector<double> fig2_c;
-    int particle = 1;  // whose material is checked (0: neither)
-    try {
-        powdem::validate(o.material_1);
-        particle = 2;
-        powdem::validate(o.material_2);
-        particle = 0;
-        pair = powdem::make_pair_properties(o.material_1, o.radius_1, o.material_2, o.radius_2, o.work_of_adhesion);
-        loading_storage.emplace(o.similarity_constant);
-        // h0/R_1 in (0, 1): an overlap beyond the first radius is not a contact of two spheres.
-        powdem::require_in_range("max_indentation", o.max_indentation, 0.0, powdem::Bound::open, 1.0, powdem::Bound::open);
-        // Eq. 12 holds for any c >= 0; beyond c = 2 separation is by bulk plastic flow (docs/theory.md section 3).
-        for (const auto& item : o.fig2_c) {
-            const auto c = to_number(item);
-            if (!c) throw usage_error("--fig2-c = \"" + fig2_text + "\": '" + CLI::detail::trim_copy(item) + "' is not a number");
-            fig2_c.push_back(powdem::require_in_range("fig2_c", *c, 0.0, powdem::Bound::closed,
-                                                      powdem::plastic_separation_adhesion_limit<double>, powdem::Bound::closed));
-        }
-    } catch (const powdem::invalid_parameter& e) {
-        rethrow_as_option_error(e, particle);
-    }
-    const Loading& loading = *loading_storage;
-    const std::string path_text = CLI::detail::join(o.path);
-    const auto waypoints = parse_path(o.path, path_text);
+    for (const auto& item : split_list(o.fig2_c)) fig2_c.push_back(powdem::parse_real(item, "--fig2-c", fig2_c_range));
+    const auto waypoints = parse_path(o.path);
     const double h_unit = o.max_indentation * o.radius_1;  // the reference indentation h0
     for (const auto& w : waypoints) {
         if (w && !(*w * h_unit < o.radius_1 + o.radius_2)) {
-            throw usage_error("--path = \"" + path_text + "\": waypoint " + std::to_string(*w) +
+            throw usage_error("--path = \"" + o.path + "\": waypoint " + powdem::format_readable(*w) +
                               " h0 is an overlap beyond the sum of the radii");
         }
     }
@@ -357,7 +306,7 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
     if (pair.is_elastic()) std::printf("  both particles are elastic: Hertz, no adhesion, always (section 1)\n");
     std::printf("law: ElasticPlasticAdhesive<double, AdhesionModel::%s>  (--law %s)\n",
                 std::string(powdem::to_string(law)).c_str(), o.law.c_str());
-    std::printf("path: %s  (waypoints in units of h0 = %.6g m = %.6g R1)\n", path_text.c_str(), h_unit, o.max_indentation);
+    std::printf("path: %s  (waypoints in units of h0 = %.6g m = %.6g R1)\n", o.path.c_str(), h_unit, o.max_indentation);
     if (std::isfinite(h_y)) std::printf("h_y = %.6g m  (h_y/h0 = %.6g): Hertz below, plastic similarity above\n", h_y, h_y / h_unit);
     if (!(h_unit > h_y)) std::printf("note: h0 <= h_y, the reference indentation is elastic: N0 and a0 below are Hertz values\n");
     std::printf("reference: h0 = %.6g m, a0 = %.6g m, N0 = %.6g N\n", h_unit, a0_ref, n0_ref);
@@ -366,6 +315,12 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
                        : law == AdhesionModel::paper ? drive_path<AdhesionModel::paper>
                                                      : drive_path<AdhesionModel::displacement_consistent>;
     const Driven driven = drive(waypoints, o, loading, pair, h_unit);
+    if (const std::string where = first_non_finite(driven.rows, h_unit, n0_ref, a0_ref); !where.empty()) {
+        throw std::runtime_error("the computed curve is not finite at " + where + " (reference h0 = " + powdem::format_readable(h_unit) +
+                                 " m, N0 = " + powdem::format_readable(n0_ref) + " N, a0 = " + powdem::format_readable(a0_ref) +
+                                 " m); nothing written");
+    }
+    const std::string fig3_text = contact_csv(driven.rows, h_unit, n0_ref, a0_ref), fig2_text = fig2_csv(fig2_c, o.points);
     if (driven.last_branch) {
         print_branch_summary(*driven.last_branch, pair, driven.rows, h_unit);
     } else {
@@ -377,14 +332,14 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error("cannot create --out-dir '" + o.out_dir + "': " + ec.message());
     const fs::path fig3_csv = dir / "contact_curve.csv";
-    const fs::path fig2_csv = dir / "contact_curve_fig2.csv";
-    write_contact_csv(fig3_csv, driven.rows, h_unit, n0_ref, a0_ref);
-    write_fig2_csv(fig2_csv, fig2_c, o.points);
+    const fs::path fig2_csv_file = dir / "contact_curve_fig2.csv";
+    write_atomically(fig3_csv, fig3_text);
+    write_atomically(fig2_csv_file, fig2_text);
     std::printf("wrote %s (%zu rows) and %s (c = 0 and %s)\n", fig3_csv.string().c_str(), driven.rows.size(),
-                fig2_csv.string().c_str(), fig2_text.c_str());
+                fig2_csv_file.string().c_str(), o.fig2_c.c_str());
 
     if (o.no_plot) return exit_ok;
-    if (contact_curve::make_plots(o.python, o.plot_script, argv0, fig3_csv, fig2_csv)) {
+    if (contact_curve::make_plots(o.python, o.plot_script, argv0, fig3_csv, fig2_csv_file)) {
         std::printf("wrote %s and %s\n", (dir / "contact_curve.png").string().c_str(), (dir / "contact_curve_fig2.png").string().c_str());
         return exit_ok;
     }
@@ -401,44 +356,23 @@ int main(int argc, char** argv) {
                  "the paper's Fig. 3 contact, loaded to h0 = 0.15 R and unloaded until the surfaces separate.",
                  "contact_curve"};
     app.get_formatter()->column_width(36);
-    // Options that define the contact: given any of them, the run is no longer the paper's contact.
-    std::vector<CLI::Option*> physics{
-        app.add_option("--radius-1", o.radius_1, "radius of particle 1, m (h0 is relative to it)"),
-        app.add_option("--radius-2", o.radius_2, "radius of particle 2, m"),
-        app.add_option("--youngs-modulus-1", o.material_1.youngs_modulus, "Young's modulus of particle 1, Pa"),
-        app.add_option("--youngs-modulus-2", o.material_2.youngs_modulus, "Young's modulus of particle 2, Pa"),
-        app.add_option("--poisson-ratio-1", o.material_1.poisson_ratio, "Poisson ratio of particle 1"),
-        app.add_option("--poisson-ratio-2", o.material_2.poisson_ratio, "Poisson ratio of particle 2"),
-        app.add_option("--yield-stress-1", o.material_1.yield_stress, "yield stress of particle 1, Pa ('inf': elastic)"),
-        app.add_option("--yield-stress-2", o.material_2.yield_stress, "yield stress of particle 2, Pa ('inf': elastic)"),
-        app.add_option("--work-of-adhesion", o.work_of_adhesion, "work of adhesion w of the pair, J/m^2 (0 for a hard-hard pair)"),
-        app.add_option("--similarity-constant", o.similarity_constant, "Storakers' constant c2 of Eq. 5"),
-        app.add_option("--law", o.law, "adhesion on unloading: paper (Eq. 9-13), consistent (section 3 (i)) or none")
-            ->check(CLI::IsMember({"paper", "consistent", "none"})),
-        app.add_option("--max-indentation", o.max_indentation, "reference indentation h0 / R1, the unit of --path"),
-        app.add_option("--path", o.path,
-                       "comma-separated waypoints of the overlap in units of h0; 'sep' = just past the separation of the "
-                       "current branch, e.g. 0,1,0.95,1,1.1,sep")
-            ->delimiter(','),
-    };
-    app.add_option("--points", o.points, "points per path segment (more are added in the tensile part)")->check(CLI::Range(2, 10000000));
-    app.add_option("--fig2-c", o.fig2_c, "comma-separated adhesion parameters c of the Fig. 2 curves")->delimiter(',');
-    app.add_option("--out-dir", o.out_dir, "output folder (created if missing)");
-    auto* no_plot = app.add_flag("--no-plot", o.no_plot, "write the CSV files only");
-    app.add_flag("--plot", o.require_plot, "fail (exit 1) if the plot cannot be made")->excludes(no_plot);
-    app.add_option("--python", o.python, "python interpreter with matplotlib for the plot");
-    app.add_option("--plot-script", o.plot_script, "plot_contact_curve.py to use (default: beside the executable, else the source tree)");
-    for (auto* option : app.get_options()) {
-        if (option->get_type_size() != 0 && option->get_name() != "--plot-script") option->capture_default_str();
-    }
+    powdem::ParameterTable table;
+    const std::size_t physics = add_options(table, o);  // the first `physics` define the contact
+    const powdem::ParameterOptions options(app, table);
 
+    bool paper_contact = true;
     try {
         app.parse(argc, argv);
+        options.apply();
+        for (std::size_t i = 0; i < physics; ++i) paper_contact = paper_contact && !options.given(table.parameters()[i].name);
+        check_options(o);
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);  // prints the message (or the help)
         return code == 0 ? exit_ok : exit_usage;
+    } catch (const std::exception& e) {  // invalid_parameter from the strict parsing, or usage_error
+        std::fprintf(stderr, "contact_curve: error: %s\nRun with --help for more information.\n", e.what());
+        return exit_usage;
     }
-    const bool paper_contact = std::none_of(physics.begin(), physics.end(), [](const CLI::Option* p) { return p->count() > 0; });
     try {
         return run(o, paper_contact, argc > 0 ? argv[0] : nullptr);
     } catch (const std::exception& e) {

@@ -9,6 +9,7 @@ E = 120 GPa, nu = 0.34, Sigma = 400 MPa, R = 150 um for both spheres, w = 0.5 J/
   check_contact_curve.py default  --dir D                   (D holds the output of a run without arguments)
   check_contact_curve.py partial  --dir D --path P          (a run with --path P)
   check_contact_curve.py bad-arguments --exe E --dir D      (runs E itself with bad arguments)
+  check_contact_curve.py range-ends --exe E --dir D         (runs E at both ends of every option's range)
   check_contact_curve.py variants --exe E --dir D           (runs E with the other laws and materials)
 
 Standard library only. Exit code 0 when every check passes, 1 otherwise (all failures listed).
@@ -18,6 +19,10 @@ import argparse
 import csv
 import math
 import os
+import re
+import resource
+import shutil
+import signal
 import subprocess
 import sys
 
@@ -374,44 +379,138 @@ def run(exe, cwd, *argv):
 
 def case_bad_arguments(args):
     checks = Checks("contact_curve bad arguments")
-    os.makedirs(args.dir, exist_ok=True)
-    for f in os.listdir(args.dir):
-        os.remove(os.path.join(args.dir, f))
+    shutil.rmtree(args.dir, ignore_errors=True)
+    os.makedirs(args.dir)
+    # Every message names the option as typed with the text typed ("--radius-1 = '1e308'") and
+    # the documented range (examples/contact_curve/options.hpp) in readable form.
     cases = [
-        (["--youngs-modulus-1", "-5"], ["--youngs-modulus-1", "youngs_modulus = -5", "(0, +inf)"]),
-        (["--youngs-modulus-2", "0"], ["--youngs-modulus-2", "youngs_modulus = 0"]),
-        (["--poisson-ratio-2", "0.75"], ["--poisson-ratio-2", "poisson_ratio = 0.75", "(-1, 0.5)"]),
-        (["--yield-stress-1", "0"], ["--yield-stress-1", "yield_stress = 0"]),
-        (["--yield-stress-2", "nan"], ["--yield-stress-2", "yield_stress = nan"]),
-        (["--radius-1", "-1e-6"], ["--radius-1", "radius_p"]),
-        (["--radius-2", "0"], ["--radius-2", "radius_q"]),
-        (["--work-of-adhesion", "-0.1"], ["--work-of-adhesion", "work_of_adhesion = -0.1"]),
-        (["--similarity-constant", "0"], ["--similarity-constant", "similarity_constant = 0"]),
-        (["--max-indentation", "0"], ["--max-indentation", "max_indentation = 0"]),
-        (["--max-indentation", "1.5"], ["--max-indentation", "(0, 1)"]),
+        (["--youngs-modulus-1", "-5"], ["--youngs-modulus-1 = '-5'", "[1000, 1e+15]"]),
+        (["--youngs-modulus-2", "0"], ["--youngs-modulus-2 = '0'"]),
+        (["--poisson-ratio-2", "0.75"], ["--poisson-ratio-2 = '0.75'", "(-1, 0.5)"]),
+        (["--yield-stress-1", "0"], ["--yield-stress-1 = '0'", "[1, +inf]"]),
+        (["--yield-stress-2", "nan"], ["--yield-stress-2 = 'nan'"]),
+        (["--radius-1", "-1e-6"], ["--radius-1 = '-1e-6'", "[1e-09, 1]"]),
+        (["--radius-2", "0"], ["--radius-2 = '0'"]),
+        (["--work-of-adhesion", "-0.1"], ["--work-of-adhesion = '-0.1'", "[0, 10000]"]),
+        (["--similarity-constant", "0"], ["--similarity-constant = '0'", "[0.1, 10]"]),
+        (["--max-indentation", "0"], ["--max-indentation = '0'"]),
+        (["--max-indentation", "1.5"], ["--max-indentation = '1.5'", "[1e-06, 1)"]),
         (["--law", "jkr"], ["--law", "jkr"]),
         (["--path", "0,abc"], ["--path", "abc"]),
         (["--path", "1"], ["--path", "at least 2"]),
         (["--path", "sep,1"], ["--path", "first waypoint"]),
         (["--points", "1"], ["--points"]),
-        (["--fig2-c", "0.01,-1"], ["--fig2-c", "fig2_c = -1"]),
+        (["--fig2-c", "0.01,-1"], ["--fig2-c = '-1'", "[0, 2]"]),
         (["--fig2-c", "0.01,x"], ["--fig2-c"]),
         (["--radius-1", "abc"], ["--radius-1"]),
         (["--plot", "--no-plot"], ["--plot", "--no-plot"]),
         (["--frobnicate"], ["--frobnicate"]),
+        # Finite but absurd values, which ran with inf/NaN rows (--radius-1 1e308: 200 of them,
+        # --max-indentation 1e-300: 401) or silently (the others), exit 0:
+        (["--radius-1", "1e308"], ["--radius-1 = '1e308'", "[1e-09, 1]"]),
+        (["--radius-2", "1e308"], ["--radius-2 = '1e308'", "[1e-09, 1]"]),
+        (["--max-indentation", "1e-300"], ["--max-indentation = '1e-300'", "[1e-06, 1)"]),
+        (["--youngs-modulus-1", "1e308"], ["--youngs-modulus-1 = '1e308'", "[1000, 1e+15]"]),
+        (["--yield-stress-1", "1e308"], ["--yield-stress-1", "[1, 1e+15] or inf"]),
+        (["--similarity-constant", "1e308"], ["--similarity-constant = '1e308'", "[0.1, 10]"]),
+        (["--work-of-adhesion", "1e308"], ["--work-of-adhesion = '1e308'", "[0, 10000]"]),
+        # Infinity only where it means something (a yield stress: elastic).
+        (["--youngs-modulus-2", "inf"], ["--youngs-modulus-2 = 'inf'"]),
+        (["--work-of-adhesion", "inf"], ["--work-of-adhesion = 'inf'"]),
+        (["--yield-stress-2", "-inf"], ["--yield-stress-2 = '-inf'"]),
+        (["--path", "0,inf"], ["--path waypoint 2 = 'inf'", "[-1000, 1000]"]),
+        # A 309-digit number in a message is not readable: the value is printed as typed.
+        (["--path", "0,1e308,sep"], ["--path waypoint 2 = '1e308'", "[-1000, 1000]"]),
+        # Integers are decimal and must fit: no exponent, no fraction, no sign wrap, no overflow.
+        (["--points", "1e3"], ["--points = '1e3'", "integers in [2, 10000000]"]),
+        (["--points", "2.5"], ["--points = '2.5'"]),
+        (["--points", "-1"], ["--points = '-1'"]),
+        (["--points", "99999999999"], ["--points = '99999999999'"]),
     ]
+    # NaN, refused for every number (CLI11's Range lets it through).
+    for option in ["--radius-1", "--radius-2", "--youngs-modulus-1", "--youngs-modulus-2", "--poisson-ratio-1",
+                   "--poisson-ratio-2", "--yield-stress-1", "--work-of-adhesion", "--similarity-constant",
+                   "--max-indentation"]:
+        cases.append(([option, "nan"], [f"{option} = 'nan' is not a number"]))
+    cases.append((["--path", "0,nan"], ["--path waypoint 2 = 'nan' is not a number"]))
+    cases.append((["--fig2-c", "0.01,nan"], ["--fig2-c = 'nan' is not a number"]))
+    cases.append((["--points", "nan"], ["--points = 'nan'"]))
     for argv, needles in cases:
+        shutil.rmtree(args.dir)  # each case starts from an empty folder: what it writes is its own
+        os.makedirs(args.dir)
         p = run(args.exe, args.dir, *argv)
         text = p.stdout + p.stderr
         missing = [n for n in needles if n not in text]
         checks.require(p.returncode == 2 and not missing,
                        f"{' '.join(argv)}: exit {p.returncode} (want 2), message names {needles}"
                        + (f" -- missing {missing}; got: {text.strip()!r}" if missing else ""))
-        checks.require(not os.path.exists(os.path.join(args.dir, "contact_curve.csv")),
-                       f"{' '.join(argv)}: wrote no output")
+        long_numbers = re.findall(r"\d{20,}", text)
+        checks.require(not long_numbers, f"{' '.join(argv)}: no unreadable number in the message {long_numbers[:1]}")
+        checks.require(not os.listdir(args.dir), f"{' '.join(argv)}: wrote nothing ({os.listdir(args.dir)})")
+    # "040" is forty (CLI11 read it as octal: 32 points per segment).
+    csvs = []
+    for points in ["040", "40"]:
+        d = os.path.join(args.dir, "points-" + points)
+        os.makedirs(d, exist_ok=True)
+        p = run(args.exe, d, "--no-plot", "--points", points)
+        csvs.append(open(os.path.join(d, "contact_curve.csv")).read() if p.returncode == 0 else f"exit {p.returncode}")
+    checks.require(csvs[0] == csvs[1], "--points 040 is --points 40: the same contact_curve.csv")
+    # A CSV that cannot be written (here a 4 KiB file-size limit, as on a full disk): exit 1 naming
+    # the file, and the previous contact_curve.csv is untouched, with no temporary beside it.
+    d = os.path.join(args.dir, "points-40")
+    before = open(os.path.join(d, "contact_curve.csv"), "rb").read()
+
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # the write fails with EFBIG instead
+        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+    p = subprocess.run([args.exe, "--no-plot", "--points", "60"], cwd=d, capture_output=True, text=True, timeout=120,
+                       preexec_fn=limit)
+    checks.require(p.returncode == 1 and "contact_curve.csv" in p.stderr,
+                   f"an unwritable CSV: exit {p.returncode} (want 1), the message names contact_curve.csv: {p.stderr.strip()!r}")
+    checks.require(open(os.path.join(d, "contact_curve.csv"), "rb").read() == before,
+                   "the previous contact_curve.csv is untouched")
+    left = sorted(f for f in os.listdir(d) if f not in ("contact_curve.csv", "contact_curve_fig2.csv"))
+    checks.require(not left, f"no temporary is left beside it {left}")
     p = run(args.exe, args.dir, "--help")
     checks.require(p.returncode == 0 and "--yield-stress-1" in p.stdout and "--path" in p.stdout,
                    "--help exits 0 and lists the options")
+    return checks.finish()
+
+
+# Both ends of every documented range (examples/contact_curve/options.hpp), and corners that
+# combine them: each runs and gives a curve of finite numbers. (Every corner of the grid radii x
+# moduli x yield stresses x w x c2 x h0/R1, 1152 runs, was finite when the ranges were chosen.)
+RANGE_ENDS = {"--radius-1": ["1e-9", "1"], "--radius-2": ["1e-9", "1"], "--youngs-modulus-1": ["1e3", "1e15"],
+              "--youngs-modulus-2": ["1e3", "1e15"], "--poisson-ratio-1": ["-0.999999", "0.499999"],
+              "--poisson-ratio-2": ["-0.999999", "0.499999"], "--yield-stress-1": ["1", "1e15", "inf"],
+              "--yield-stress-2": ["1", "1e15", "inf"], "--work-of-adhesion": ["0", "1e4"],
+              "--similarity-constant": ["0.1", "10"], "--max-indentation": ["1e-6", "0.999999"],
+              "--path": ["0,-1000", "-1000,1"], "--points": ["2", "2000"], "--fig2-c": ["0,2"]}
+SMALLEST = ["--radius-1", "1e-9", "--radius-2", "1e-9", "--youngs-modulus-1", "1e3", "--youngs-modulus-2", "1e3",
+            "--yield-stress-1", "1", "--yield-stress-2", "1", "--similarity-constant", "0.1", "--max-indentation", "1e-6"]
+CORNERS = [SMALLEST, SMALLEST + ["--work-of-adhesion", "1e4"],
+           ["--radius-1", "1", "--radius-2", "1e-9", "--youngs-modulus-1", "1e15", "--youngs-modulus-2", "1e3",
+            "--yield-stress-1", "1e15", "--yield-stress-2", "inf", "--similarity-constant", "10", "--max-indentation", "0.999999"],
+           ["--youngs-modulus-1", "1e15", "--youngs-modulus-2", "1e15", "--yield-stress-1", "1", "--yield-stress-2", "1",
+            "--work-of-adhesion", "1e4", "--radius-1", "1e-9", "--radius-2", "1e-9", "--law", "consistent"]]
+
+
+def case_range_ends(args):
+    checks = Checks("contact_curve range ends")
+    runs = [[option, value] for option, values in RANGE_ENDS.items() for value in values] + CORNERS
+    for argv in runs:
+        shutil.rmtree(args.dir, ignore_errors=True)
+        os.makedirs(args.dir)
+        p = run(args.exe, args.dir, "--no-plot", *argv)
+        bad = []
+        if p.returncode == 0:
+            for name in ("contact_curve.csv", "contact_curve_fig2.csv"):
+                with open(os.path.join(args.dir, name), newline="") as f:
+                    for row in csv.DictReader(f):
+                        bad += [f"{name} {k} = {v}" for k, v in row.items() if k != "state" and not math.isfinite(float(v))]
+        checks.require(p.returncode == 0 and not bad,
+                       f"{' '.join(argv)}: exit {p.returncode} (want 0), every number finite"
+                       + (f" -- {bad[:3]}" if bad else "") + (f" -- {p.stderr.strip()[-300:]!r}" if p.returncode else ""))
     return checks.finish()
 
 
@@ -480,7 +579,7 @@ def case_variants(args):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("case", choices=["default", "partial", "bad-arguments", "variants"])
+    parser.add_argument("case", choices=["default", "partial", "bad-arguments", "range-ends", "variants"])
     parser.add_argument("--dir", required=True, help="output folder of the run (or scratch folder)")
     parser.add_argument("--exe", help="the contact_curve executable (bad-arguments, variants)")
     parser.add_argument("--path", default="0,1,sep", help="the --path of the run (partial)")
@@ -490,6 +589,7 @@ def main():
     if args.case in ("bad-arguments", "variants") and not args.exe:
         parser.error("--exe is required for " + args.case)
     return {"default": case_default, "partial": case_partial, "bad-arguments": case_bad_arguments,
+            "range-ends": case_range_ends,
             "variants": case_variants}[args.case](args)
 
 
