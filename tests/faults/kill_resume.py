@@ -176,17 +176,23 @@ def main():
             still = [n for n in stale if n in left]
             check(not still, f"run {runner.count} removed the temporaries the kill before it left: still {still}")
         stale = left
+        if (out / "summary.json").exists() and not problems:
+            # The kill came after the summary, which is written last: the run is complete.
+            print(f"kill {i} came after the summary was written: the run in B is complete", flush=True)
+            proc = None
+            break
         proc = runner.start(out, *restart_flags(out))
 
     # The last start runs to its end.
-    try:
-        rc = proc.wait(timeout=RUN_TIMEOUT)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        sys.exit(f"FAIL  the final run hung: {' '.join(proc.cmd)}")
-    if not check(rc == 0, f"the final run ({' '.join(proc.cmd[-2:])}) exits with 0 (got {rc})"):
-        print(log_tail(proc))
-        return faultlib.finish("kill_resume.py")
+    if proc is not None:
+        try:
+            rc = proc.wait(timeout=RUN_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            sys.exit(f"FAIL  the final run hung: {' '.join(proc.cmd)}")
+        if not check(rc == 0, f"the final run ({' '.join(proc.cmd[-2:])}) exits with 0 (got {rc})"):
+            print(log_tail(proc))
+            return faultlib.finish("kill_resume.py")
 
     missed_ok = all("(summary)" in m for m in missed)  # the last moment of a run can be too short to hit
     check(landed + len(missed) == a.kills and missed_ok,
