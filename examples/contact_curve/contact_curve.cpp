@@ -27,7 +27,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <random>
 #include <ranges>
 #include <span>
 #include <sstream>
@@ -47,6 +46,7 @@
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/core/error.hpp"
+#include "powdem/io/atomic_file.hpp"
 #include "powdem/tools/command_line.hpp"
 #include "powdem/tools/strict_number.hpp"
 
@@ -132,30 +132,13 @@ Driven drive_path(const std::vector<Waypoint>& waypoints, const Options& o, cons
 // ---------------------------------------------------------------------------------------------
 // Output
 
-// A CSV is built in memory and written only once it is whole and finite: through a temporary
-// beside the file and a rename, so a failed or killed run leaves the previous file or none.
+// A CSV is built in memory and written only once it is whole and finite, by
+// powdem::write_file_atomically: a failed or killed run leaves the previous file or none.
 std::ostringstream begin_csv(const char* header) {
     std::ostringstream out;
     out.precision(std::numeric_limits<double>::max_digits10);
     out << header << '\n';
     return out;
-}
-
-void write_atomically(const fs::path& file, const std::string& text) {
-    fs::path tmp = file;
-    tmp.replace_filename("." + file.filename().string() + ".partial-" + std::to_string(std::random_device{}()));
-    std::ofstream(tmp, std::ios::binary) << text;  // a temporary stream: flushed and closed here
-    std::error_code ec;
-    if (fs::file_size(tmp, ec) != text.size() || ec) {
-        fs::remove(tmp, ec);
-        throw std::runtime_error("cannot write '" + file.string() + "' (a previous file is untouched)");
-    }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        const std::string why = ec.message();
-        fs::remove(tmp, ec);
-        throw std::runtime_error("cannot write '" + file.string() + "': " + why + " (a previous file is untouched)");
-    }
 }
 
 // Where the curve holds a number that is not finite, e.g. "path point 12 (segment 2, h = 1e-05 m):
@@ -291,6 +274,13 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
                               " h0 is an overlap beyond the sum of the radii");
         }
     }
+    // The folder, before the compute: an unwritable --out-dir is bad input (exit 2).
+    const fs::path dir(o.out_dir), fig3_csv = dir / "contact_curve.csv", fig2_csv_file = dir / "contact_curve_fig2.csv";
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw usage_error("--out-dir '" + o.out_dir + "': cannot create the folder (" + ec.message() + ")");
+    powdem::remove_stale_partials(dir);  // temporaries of a killed earlier run
+    for (const auto& file : {fig3_csv, fig2_csv_file}) powdem::require_writable_destination(file, "--out-dir");
 
     // The reference state used to normalise the CSV (the loading curve at h0; plastic if h0 > h_y).
     const double h_y = loading.yield_indentation(pair);
@@ -327,14 +317,8 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
         std::printf("the contact never went plastic on this path: Hertz, reversible, no adhesion (section 2)\n");
     }
 
-    const fs::path dir(o.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create --out-dir '" + o.out_dir + "': " + ec.message());
-    const fs::path fig3_csv = dir / "contact_curve.csv";
-    const fs::path fig2_csv_file = dir / "contact_curve_fig2.csv";
-    write_atomically(fig3_csv, fig3_text);
-    write_atomically(fig2_csv_file, fig2_text);
+    powdem::write_file_atomically(fig3_csv, fig3_text);
+    powdem::write_file_atomically(fig2_csv_file, fig2_text);
     std::printf("wrote %s (%zu rows) and %s (c = 0 and %s)\n", fig3_csv.string().c_str(), driven.rows.size(),
                 fig2_csv_file.string().c_str(), o.fig2_c.c_str());
 

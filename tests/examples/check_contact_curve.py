@@ -405,6 +405,8 @@ def case_bad_arguments(args):
         (["--radius-1", "abc"], ["--radius-1"]),
         (["--plot", "--no-plot"], ["--plot", "--no-plot"]),
         (["--frobnicate"], ["--frobnicate"]),
+        # An output folder that cannot be made is bad input, found before the compute (it was exit 1 after it).
+        (["--out-dir", "/dev/null/out"], ["--out-dir '/dev/null/out'"]),
         # Finite but absurd values, which ran with inf/NaN rows (--radius-1 1e308: 200 of them,
         # --max-indentation 1e-300: 401) or silently (the others), exit 0:
         (["--radius-1", "1e308"], ["--radius-1 = '1e308'", "[1e-09, 1]"]),
