@@ -198,8 +198,10 @@ def main():
     check(landed + len(missed) == a.kills and missed_ok,
           f"{landed} of {a.kills} kills landed ({missed or 'none missed'})")
     check(not faultlib.folder_problems(out, ref), f"B's files are whole: {faultlib.folder_problems(out, ref)}")
-    check(sorted(os.listdir(out)) == sorted(os.listdir(ref)),
-          f"B holds the files A holds, no leftover: {sorted(os.listdir(out))} vs {sorted(os.listdir(ref))}")
+    # The lock file is the one name allowed to differ: a run killed after its summary cannot remove
+    # it, and a lock nobody holds is free to take (the restarts above take such locks).
+    names = [sorted(n for n in os.listdir(d) if n != faultlib.LOCK_FILE) for d in (out, ref)]
+    check(names[0] == names[1], f"B holds the files A holds, no leftover: {names[0]} vs {names[1]}")
     sa, sb = json.loads((ref / "summary.json").read_text()), json.loads((out / "summary.json").read_text())
     check(faultlib.without_timing(sa) == faultlib.without_timing(sb),
           f"B's summary.json equals A's, timing keys {faultlib.TIMING_KEYS} and stages[].{faultlib.STAGE_TIMING_KEYS} "
