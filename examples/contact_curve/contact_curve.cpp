@@ -48,6 +48,7 @@
 #include "powdem/tools/command_line.hpp"
 #include "powdem/tools/strict_number.hpp"
 
+#include "curve_output.hpp"
 #include "options.hpp"
 #include "plot_script.hpp"
 
@@ -70,11 +71,6 @@ const std::map<std::string, AdhesionModel> laws{
 
 // ---------------------------------------------------------------------------------------------
 // Driving the law along the path
-
-struct Row {
-    harness::LawSample<double> sample;
-    int segment;
-};
 
 // Overlaps after h_begin up to h_end along the segment, with the points the law's branch of the
 // contact (as it stands at h_begin) needs to be resolved.
@@ -129,59 +125,6 @@ Driven drive_path(const std::vector<Waypoint>& waypoints, const Options& o, cons
 
 // ---------------------------------------------------------------------------------------------
 // Output
-
-// A CSV is built in memory and written only once it is whole and finite, by
-// powdem::write_file_atomically: a failed or killed run leaves the previous file or none.
-std::ostringstream begin_csv(const char* header) {
-    std::ostringstream out;
-    out.precision(std::numeric_limits<double>::max_digits10);
-    out << header << '\n';
-    return out;
-}
-
-// Where the curve holds a number that is not finite, e.g. "path point 12 (segment 2, h = 1e-05 m):
-// N/N0 = +inf"; empty if every number is finite.
-std::string first_non_finite(const std::vector<Row>& rows, double h0, double n0, double a0) {
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const auto& r = rows[i].sample;
-        const std::pair<const char*, double> values[] = {{"h", r.overlap},          {"N", r.force},
-                                                         {"a", r.contact_radius},   {"h/h0", r.overlap / h0},
-                                                         {"N/N0", r.force / n0},    {"x = a/a0", r.contact_radius / a0}};
-        for (const auto& [name, v] : values) {
-            if (std::isfinite(v)) continue;
-            return "path point " + std::to_string(i + 1) + " (segment " + std::to_string(rows[i].segment) + ", h = " +
-                   powdem::format_readable(r.overlap) + " m): " + name + " = " + powdem::format_readable(v);
-        }
-    }
-    return {};
-}
-
-std::string contact_csv(const std::vector<Row>& rows, double h0, double n0, double a0) {
-    auto out = begin_csv("h,N,a,state,h_over_h0,N_over_N0,x,segment");
-    for (const auto& [r, segment] : rows) {
-        out << r.overlap << ',' << r.force << ',' << r.contact_radius << ',' << powdem::to_string(r.state) << ','
-            << r.overlap / h0 << ',' << r.force / n0 << ',' << r.contact_radius / a0 << ',' << segment << '\n';
-    }
-    return out.str();
-}
-
-// Fig. 2 (Eq. 12 against Eq. 10) for c = 0 and each c of --fig2-c, each curve down to its snap.
-std::string fig2_csv(std::vector<double> cs, int points) {
-    auto out = begin_csv("c,x,hu_over_hu0,N_over_N0,snap");
-    if (std::find(cs.begin(), cs.end(), 0.0) == cs.end()) cs.insert(cs.begin(), 0.0);  // cohesionless reference
-    for (const double c : cs) {
-        const auto curve = powdem::normalised_unloading_curve(c, points);
-        for (const auto& p : curve) {
-            if (!std::isfinite(p.radius_ratio + p.recovered_ratio + p.load_ratio)) {
-                throw std::runtime_error("the Fig. 2 curve of c = " + powdem::format_readable(c) + " is not finite at x = " +
-                                         powdem::format_readable(p.radius_ratio) + "; nothing written");
-            }
-            out << c << ',' << p.radius_ratio << ',' << p.recovered_ratio << ',' << p.load_ratio << ','
-                << (c > 0 && &p == &curve.back() ? 1 : 0) << '\n';  // the last point is the snap
-        }
-    }
-    return out.str();
-}
 
 // ---------------------------------------------------------------------------------------------
 // Summary of the last unloading branch, as the law reports it, and what the path resolved of it.
