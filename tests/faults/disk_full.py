@@ -21,7 +21,8 @@ must fail:
   history     between the one early checkpoint (--checkpoint-every 20000) and history.csv
   summary     few history rows (--observe-every 1000000), no checkpoints: summary.json is then
               the largest file and fails alone, at the very end
-Then, where mounting is allowed (root in a mount namespace: `unshare --mount`), a real full file
+--dry-run is checked too: it succeeds with a 0-byte limit and leaves a complete run untouched even
+with --force. Then, where mounting is allowed (root in a mount namespace: `unshare --mount`), a real full file
 system: a 128 KiB tmpfs that holds scene.toml and an early checkpoint but not history.csv
 (ENOSPC instead of EFBIG). Elsewhere that case is skipped with the reason printed.
 """
@@ -150,6 +151,25 @@ def case_summary(a):
     check_recovers("summary", a.exe, out, ref, options)
 
 
+def snapshot(folder):
+    return {n: sha(folder / n) for n in sorted(os.listdir(folder))}
+
+
+def case_dry_run(a):
+    """--dry-run writes nothing: it succeeds where no file can be written (a limit of 0 bytes), and
+    with --force beside a complete run it leaves that run's every file as it was."""
+    options = ["--checkpoint-every", "2000"]
+    fresh, done = a.dir / "dry-run-fresh", a.dir / "dry-run-done"
+    r = run(a.exe, fresh, options + ["--dry-run"], limit=0)
+    check(r.returncode == 0, f"dry run: exits with 0 where nothing can be written (got {r.returncode}: {r.text.strip()[-200:]!r})")
+    check(not fresh.exists(), "dry run: the --out folder is not even created")
+    run(a.exe, done, options, expect=0)
+    before = snapshot(done)
+    r = run(a.exe, done, options + ["--dry-run", "--force"], limit=0)
+    check(r.returncode == 0, f"dry run --force: exits with 0 (got {r.returncode})")
+    check(snapshot(done) == before, "dry run --force: the complete run in --out is untouched, file for file")
+
+
 def case_tmpfs(a):
     unshare = shutil.which("unshare")
     if os.geteuid() != 0 or not unshare:
@@ -185,12 +205,12 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--exe", required=True)
     p.add_argument("--dir", required=True, type=Path)
-    p.add_argument("--cases", default="scene,checkpoint,history,summary,tmpfs")
+    p.add_argument("--cases", default="scene,checkpoint,history,summary,dry_run,tmpfs")
     a = p.parse_args()
     shutil.rmtree(a.dir, ignore_errors=True)
     a.dir.mkdir(parents=True)
     cases = {"scene": case_scene, "checkpoint": case_checkpoint, "history": case_history, "summary": case_summary,
-             "tmpfs": case_tmpfs}
+             "dry_run": case_dry_run, "tmpfs": case_tmpfs}
     for name in a.cases.split(","):
         cases[name](a)
     return faultlib.finish("disk_full.py")
