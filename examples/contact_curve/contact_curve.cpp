@@ -46,11 +46,16 @@
 #include "powdem/core/error.hpp"
 #include "powdem/io/atomic_file.hpp"
 #include "powdem/tools/command_line.hpp"
+#include "powdem/tools/plot_script.hpp"
 #include "powdem/tools/strict_number.hpp"
 
 #include "curve_output.hpp"
 #include "options.hpp"
-#include "plot_script.hpp"
+
+// Set by CMakeLists.txt; the fallback keeps a hand build (g++ contact_curve.cpp) working.
+#ifndef CONTACT_CURVE_PLOT_SCRIPT
+#define CONTACT_CURVE_PLOT_SCRIPT ""
+#endif
 
 namespace {
 
@@ -199,7 +204,7 @@ void print_branch_summary(const Branch& b, const Pair& pair, const std::vector<R
 
 // ---------------------------------------------------------------------------------------------
 
-int run(const Options& o, bool paper_contact, const char* argv0) {
+int run(const Options& o, bool paper_contact) {
     // Every option is in its range (main); what remains is what combines several of them.
     powdem::validate(o.material_1);
     powdem::validate(o.material_2);
@@ -264,7 +269,9 @@ int run(const Options& o, bool paper_contact, const char* argv0) {
                 fig2_csv_file.string().c_str(), o.fig2_c.c_str());
 
     if (o.no_plot) return exit_ok;
-    if (contact_curve::make_plots(o.python, o.plot_script, argv0, fig3_csv, fig2_csv_file)) {
+    const auto script = powdem::find_plot_script(o.plot_script, "plot_contact_curve.py", CONTACT_CURVE_PLOT_SCRIPT);
+    if (powdem::run_plot_script("contact_curve", o.python, script,
+                                {"--fig3", fig3_csv.string(), "--fig2", fig2_csv_file.string(), "--out-dir", dir.string()})) {
         std::printf("wrote %s and %s\n", (dir / "contact_curve.png").string().c_str(), (dir / "contact_curve_fig2.png").string().c_str());
         return exit_ok;
     }
@@ -299,7 +306,7 @@ int main(int argc, char** argv) {
         return exit_usage;
     }
     try {
-        return run(o, paper_contact, argc > 0 ? argv[0] : nullptr);
+        return run(o, paper_contact);
     } catch (const std::exception& e) {
         const bool usage = dynamic_cast<const usage_error*>(&e) || dynamic_cast<const powdem::invalid_parameter*>(&e);
         std::fprintf(stderr, "contact_curve: error: %s\n%s", e.what(), usage ? "Run with --help for more information.\n" : "");

@@ -14,7 +14,22 @@ Exit codes: 0 written, 3 matplotlib is not available (contact_curve reports it a
 import argparse
 import csv
 import os
+import secrets
 import sys
+from pathlib import Path
+
+
+def save_atomically(fig, path, **options):
+    """savefig to a temporary beside path, then rename: a kill never leaves a truncated PNG (the
+    temporary is named as powdem's own, so a later run into the folder removes a stale one)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}-{secrets.token_hex(8)}")
+    try:
+        fig.savefig(tmp, format="png", **options)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 MATPLOTLIB_MISSING = 3
 
@@ -105,7 +120,7 @@ def plot_fig3(plt, path, out):
         ins.annotate("snap" if at_minimum else "contact lost", (h[last], n[last]), xytext=(6, -10),
                      textcoords="offset points", fontsize=7, color="tab:red")
         ax.indicate_inset_zoom(ins, edgecolor="0.3")
-    fig.savefig(out, dpi=130)
+    save_atomically(fig, out, dpi=130)
     plt.close(fig)
 
 
@@ -145,7 +160,7 @@ def plot_fig2(plt, path, out):
     zoom.set_xlim(max(0.0, x_zero_min - 0.05), 1.005)
     zoom.set_ylim(1.3 * y_min if y_min < 0 else -0.05, max(0.05, -1.0 * y_min))
     zoom.set_title("zoom on the tensile part", fontsize=10)
-    fig.savefig(out, dpi=130)
+    save_atomically(fig, out, dpi=130)
     plt.close(fig)
 
 

@@ -9,8 +9,23 @@ strain through loading and unloading (Fig. 9). Exit code 3: matplotlib is not in
 """
 import csv
 import json
+import os
+import secrets
 import sys
 from pathlib import Path
+
+
+def save_atomically(fig, path, **options):
+    """savefig to a temporary beside path, then rename: a kill never leaves a truncated PNG (the
+    temporary is named as powdem's own, so a later run into the folder removes a stale one)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}-{secrets.token_hex(8)}")
+    try:
+        fig.savefig(tmp, format="png", **options)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 try:
     import matplotlib
@@ -61,7 +76,7 @@ def main():
     inset.set_xlabel("relative density D")
     inset.set_title("near zero pressure: springback and pf")
     fig.tight_layout()
-    fig.savefig(out / "pressure_density.png", dpi=110)
+    save_atomically(fig, out / "pressure_density.png", dpi=110)
 
     if summary["experiment"] == "closed-die":
         fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -74,7 +89,7 @@ def main():
         ax.set_title(f"closed die, {summary['unloading']} unloading (Fig. 9)")
         ax.legend()
         fig.tight_layout()
-        fig.savefig(out / "stress_strain.png", dpi=110)
+        save_atomically(fig, out / "stress_strain.png", dpi=110)
 
 
 if __name__ == "__main__":
