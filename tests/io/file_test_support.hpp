@@ -21,6 +21,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "powdem/core/error.hpp"
+
 namespace powdem::test {
 
 struct TempFolder {
@@ -167,6 +169,17 @@ inline std::optional<std::string> without_write_permission(const std::filesystem
     if (result == "\x01") return std::nullopt;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "the unprivileged child failed: " + result;
     return result;
+}
+
+// The message of the invalid_parameter that f throws ("no invalid_parameter" if it throws none).
+template <class F>
+std::string refusal(F&& f) {
+    try {
+        f();
+    } catch (const invalid_parameter& e) {
+        return e.what();
+    }
+    return "no invalid_parameter";
 }
 
 }  // namespace powdem::test

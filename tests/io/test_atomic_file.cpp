@@ -24,6 +24,7 @@ using namespace powdem;
 using powdem::test::contents;
 using powdem::test::listing;
 using powdem::test::put;
+using powdem::test::refusal;
 using powdem::test::TempFolder;
 
 namespace {
@@ -39,16 +40,6 @@ std::filesystem::filesystem_error error_of(F&& f) {
         return std::filesystem::filesystem_error(e.what(), std::error_code());
     }
     return std::filesystem::filesystem_error("no exception", std::error_code());
-}
-
-template <class F>
-std::string invalid_parameter_of(F&& f) {
-    try {
-        f();
-    } catch (const invalid_parameter& e) {
-        return e.what();
-    }
-    return "no invalid_parameter";
 }
 
 // A stand-in for a Simulation with what write_vtk_snapshot reads: particles, no contacts.
@@ -157,7 +148,7 @@ TEST_CASE("A write into a folder the writer may not write fails naming the reaso
         if (what.find("cannot write '" + file.string() + "': Permission denied") == std::string::npos) {
             return "write: message " + what;
         }
-        const std::string refused = invalid_parameter_of([&] { require_writable_destination(file, "--save-compacted"); });
+        const std::string refused = refusal([&] { require_writable_destination(file, "--save-compacted"); });
         if (refused != "--save-compacted '" + file.string() + "': cannot create a file there (Permission denied)") {
             return "require_writable_destination: " + refused;
         }
@@ -202,14 +193,14 @@ TEST_CASE("require_writable_destination proves a file can be created, before any
     REQUIRE(listing(dir.path) == "old.ckpt");
 
     const auto missing = dir.path / "no such folder" / "x.ckpt";
-    REQUIRE(invalid_parameter_of([&] { require_writable_destination(missing, "--save-compacted"); }) ==
+    REQUIRE(refusal([&] { require_writable_destination(missing, "--save-compacted"); }) ==
             "--save-compacted '" + missing.string() + "': cannot create a file there (No such file or directory)");
     const auto under_file = dir.path / "old.ckpt" / "x.ckpt";
-    REQUIRE(invalid_parameter_of([&] { require_writable_destination(under_file, "--save-compacted"); }) ==
+    REQUIRE(refusal([&] { require_writable_destination(under_file, "--save-compacted"); }) ==
             "--save-compacted '" + under_file.string() + "': cannot create a file there (Not a directory)");
-    REQUIRE(invalid_parameter_of([&] { require_writable_destination(dir.path, "--save-compacted"); }) ==
+    REQUIRE(refusal([&] { require_writable_destination(dir.path, "--save-compacted"); }) ==
             "--save-compacted '" + dir.path.string() + "': is a folder, not a file");
-    REQUIRE(invalid_parameter_of([&] { require_writable_destination("", "--save-compacted"); }) ==
+    REQUIRE(refusal([&] { require_writable_destination("", "--save-compacted"); }) ==
             "--save-compacted '': names no file");
     REQUIRE(listing(dir.path) == "old.ckpt");
 }

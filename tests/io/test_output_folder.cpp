@@ -23,22 +23,13 @@ using namespace powdem;
 using powdem::test::contents;
 using powdem::test::listing;
 using powdem::test::put;
+using powdem::test::refusal;
 using powdem::test::TempFolder;
 
 namespace {
 
 OutputFolderOptions run_options(FolderClaim claim = FolderClaim::fresh) {
     return {"--out", claim, {"summary.json", "history.csv", "scene.toml", "checkpoint.ckpt"}, {"vtk"}};
-}
-
-template <class F>
-std::string refusal(F&& f) {
-    try {
-        f();
-    } catch (const invalid_parameter& e) {
-        return e.what();
-    }
-    return "no invalid_parameter";
 }
 
 std::string pid_line(pid_t pid) { return std::to_string(pid) + "\n"; }
