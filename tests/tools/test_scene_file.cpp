@@ -131,7 +131,6 @@ TEST_CASE("Scene file: a value of the wrong type is refused, naming what was exp
                          Case{"friction = \"0.5\"", "a number", "a string"},
                          Case{"particles = \"5\"", "an integer", "a string"},
                          Case{"friction = true", "a number", "a boolean"},
-                         Case{"friction = 1979-05-27", "a number", "a date"},
                          Case{"law = 1", "a string", "an integer"},
                          Case{"output = [\"a\"]", "a string", "an array"},
                          Case{"verbose = 1", "a boolean", "an integer"},
@@ -141,6 +140,8 @@ TEST_CASE("Scene file: a value of the wrong type is refused, naming what was exp
         REQUIRE(starts_with(m, "s.toml:1:"));
         REQUIRE_THAT(m, Contains(c.expected) && Contains(c.found));
     }
+    // A date is refused by the scan before toml++ parses (toml++ 3.3 mishandles some times).
+    REQUIRE_THAT(refused_scene("friction = 1979-05-27"), Contains("s.toml:1:16: a date"));
 }
 
 TEST_CASE("Scene file: values are checked like command-line values, with the place in the file", "[tools][scene-file]") {
@@ -288,6 +289,29 @@ TEST_CASE("Scene file: dotted keys hidden in inline tables or after multi-line s
 TEST_CASE("Scene file: the first bad line in the file is the one reported", "[tools][scene-file]") {
     // toml::table iterates its keys sorted by name; the reader goes in file order instead.
     REQUIRE(starts_with(refused_scene("zzz-unknown = 1\naaa-unknown = 2\n"), "s.toml:1:1: zzz-unknown"));
+}
+
+TEST_CASE("Scene file: what toml++ 3.3 mishandles is refused with its place before it parses", "[tools][scene-file]") {
+    // Found by fuzz_scene with toml++ compiled in (fuzz/regressions/fuzz_scene/toml_*.toml): a
+    // non-ASCII character outside a string reaches __builtin_unreachable, a control character in
+    // a table header and a time without digits fail toml++'s internal assumptions.
+    const std::pair<std::string, std::string> cases[] = {
+        {"friction = 0.1 \xc3\xa9\n", "s.toml:1:16: a non-ASCII"},
+        {"\xc3\xa9 = 1\n", "s.toml:1:1: a non-ASCII"},
+        {"output = \"\"\"a \\\xc3\xa9\"\"\"\n", "s.toml:1:15: a backslash"},
+        {"[\x01]\n", "s.toml:1:2: a control character"},
+        {"d=1979-05-27T:\n", "s.toml:1:7: a date or time"},
+        {"d = 07:32:00\n", "s.toml:1:7: a date or time"},
+    };
+    for (const auto& [text, start] : cases) {
+        INFO("text " << text);
+        REQUIRE(starts_with(refused_scene(text), start));
+    }
+    // Non-ASCII text where TOML allows it, in strings and comments, still reads.
+    Scene s;
+    const ParameterTable t = make_table(s);
+    REQUIRE_NOTHROW(read_scene_text("# caf\xc3\xa9\noutput = \"caf\xc3\xa9\" # \xc3\xa9\n", "s.toml", t));
+    REQUIRE(s.output == "caf\xc3\xa9");
 }
 
 TEST_CASE("Scene file and command line agree on every number", "[tools][scene-file]") {

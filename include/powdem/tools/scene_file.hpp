@@ -91,19 +91,32 @@ inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::st
     return false;
 }
 
-// toml++ nests one table per part of a dotted key (`a.b.c = 1`, `[a.b.c]`) with no limit, and
-// tens of thousands of parts overflow the stack. A scene is flat, so a key of more than a few
-// dozen parts is refused before the parser sees it. This scan knows just enough TOML for that:
-// strings (one- and three-quote, basic and literal), comments, and where keys stand (a line's
-// start, a table header, after '{' or ',' in an inline table) as opposed to values.
-inline void refuse_deep_keys(std::string_view text, std::string_view source) {
+// A scan before toml++ sees the text, for what a scene never holds and toml++ 3.3 (Debian 12)
+// mishandles: it nests one table per part of a dotted key (`a.b.c = 1`, `[a.b.c]`) without
+// limit, so tens of thousands of parts overflow the stack; it reaches __builtin_unreachable on a
+// non-ASCII character outside a string, or after a backslash in a string; and it assumes digits
+// it does not check in times. So: keys of more than 64 parts, non-ASCII or control characters
+// outside strings and comments, a backslash before a non-ASCII character, and dates and times
+// (no scene value is one) are refused with their place. The scan knows just enough TOML: strings
+// (one- and three-quote, basic and literal), comments, and where keys stand (a line's start, a
+// table header, after '{' or ',' in an inline table) as opposed to values.
+inline void refuse_unsafe_scene_text(std::string_view text, std::string_view source) {
     constexpr int parts_limit = 64;
     std::size_t line = 1, line_start = 0;
     std::vector<char> nest;  // the arrays '[' and inline tables '{' a value is inside
     bool in_key = true;
     int dots = 0;
-    for (std::size_t i = 0; i < text.size(); ++i) {
+    auto refuse = [&](std::size_t at, const std::string& what) {
+        throw invalid_parameter(std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(at - line_start + 1) + ": " + what);
+    };
+    const std::size_t bom = text.starts_with("\xef\xbb\xbf") ? 3 : 0;  // a UTF-8 byte order mark, which TOML allows
+    for (std::size_t i = bom; i < text.size(); ++i) {
         const char ch = text[i];
+        const auto byte = static_cast<unsigned char>(ch);
+        if (byte >= 0x80) refuse(i, "a non-ASCII character outside a string or comment");
+        if ((byte < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') || byte == 0x7f) {
+            refuse(i, "a control character (code " + std::to_string(int(byte)) + ")");
+        }
         if (ch == '\n') {
             ++line;
             line_start = i + 1;
@@ -117,6 +130,9 @@ inline void refuse_deep_keys(std::string_view text, std::string_view source) {
             std::size_t j = i + (triple ? 3 : 1);
             while (j < text.size()) {
                 if (ch == '"' && text[j] == '\\') {
+                    if (j + 1 < text.size() && static_cast<unsigned char>(text[j + 1]) >= 0x80) {
+                        refuse(j, "a backslash before a non-ASCII character in a string");
+                    }
                     j += 2;
                     continue;
                 }
@@ -131,12 +147,12 @@ inline void refuse_deep_keys(std::string_view text, std::string_view source) {
             i = (j < text.size() && text[j] == '\n') ? j - 1 : j + (triple ? 2 : 0);
         } else if (in_key) {
             if (ch == '.' && ++dots > parts_limit) {
-                throw invalid_parameter(std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(i - line_start + 1) +
-                                        ": a key of more than " + std::to_string(parts_limit) +
-                                        " dotted parts: a scene holds flat `name = value` lines");
+                refuse(i, "a key of more than " + std::to_string(parts_limit) + " dotted parts: a scene holds flat `name = value` lines");
             }
             if (ch == '=') in_key = false, dots = 0;
             if (ch == '}' && !nest.empty()) nest.pop_back(), in_key = false;  // an empty inline table
+        } else if (ch == ':' || (ch == '-' && i >= 4 && text.substr(i - 4, 4).find_first_not_of("0123456789") == std::string_view::npos)) {
+            refuse(i, "a date or time: no scene value is one");
         } else if (ch == '[' || ch == '{') {
             nest.push_back(ch);
             if (ch == '{') in_key = true, dots = 0;
@@ -158,7 +174,7 @@ inline void read_scene_text(std::string_view text, std::string_view source, cons
         throw invalid_parameter(std::string(source) + ": the scene file is " + std::to_string(text.size()) +
                                 " bytes, above the limit of " + std::to_string(size_limit) + " bytes");
     }
-    detail::refuse_deep_keys(text, source);
+    detail::refuse_unsafe_scene_text(text, source);
     toml::table root;
     try {
         root = toml::parse(text, source);
