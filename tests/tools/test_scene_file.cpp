@@ -141,7 +141,7 @@ TEST_CASE("Scene file: a value of the wrong type is refused, naming what was exp
         REQUIRE_THAT(m, Contains(c.expected) && Contains(c.found));
     }
     // A date is refused by the scan before toml++ parses (toml++ 3.3 mishandles some times).
-    REQUIRE_THAT(refused_scene("friction = 1979-05-27"), Contains("s.toml:1:16: a date"));
+    REQUIRE_THAT(refused_scene("friction = 1979-05-27"), Contains("s.toml:1:12: friction: expected a number, found a date"));
 }
 
 TEST_CASE("Scene file: values are checked like command-line values, with the place in the file", "[tools][scene-file]") {
@@ -291,21 +291,29 @@ TEST_CASE("Scene file: the first bad line in the file is the one reported", "[to
     REQUIRE(starts_with(refused_scene("zzz-unknown = 1\naaa-unknown = 2\n"), "s.toml:1:1: zzz-unknown"));
 }
 
-TEST_CASE("Scene file: what toml++ 3.3 mishandles is refused with its place before it parses", "[tools][scene-file]") {
+TEST_CASE("Scene file: what toml++ 3.3 mishandles never reaches it: refused with its place", "[tools][scene-file]") {
     // Found by fuzz_scene with toml++ compiled in (fuzz/regressions/fuzz_scene/toml_*.toml): a
     // non-ASCII character outside a string reaches __builtin_unreachable, a control character in
     // a table header and a time without digits fail toml++'s internal assumptions.
+    // Each is refused at its place, saying what stands there.
     const std::pair<std::string, std::string> cases[] = {
-        {"friction = 0.1 \xc3\xa9\n", "s.toml:1:16: a non-ASCII"},
+        {"friction = 0.1 \xc3\xa9\n", "s.toml:1:16: friction: expected a number, found a non-ASCII"},
         {"\xc3\xa9 = 1\n", "s.toml:1:1: a non-ASCII"},
-        {"output = \"\"\"a \\\xc3\xa9\"\"\"\n", "s.toml:1:15: a backslash"},
+        {"output = \"\"\"a \\\n\xc3\xa7\"\"\"\n", "s.toml:1:10: output: expected a string, found a multi-line string"},
         {"[\x01]\n", "s.toml:1:2: a control character"},
-        {"d=1979-05-27T:\n", "s.toml:1:7: a date or time"},
-        {"d = 07:32:00\n", "s.toml:1:7: a date or time"},
+        {"[.a]\nfriction = 1\n", "s.toml:1:1: a table header"},
+        {"[[.a]]\n", "s.toml:1:1: an array of tables"},
+        {"[,\n", "s.toml:1:1: a table header"},
+        {"d=1979-05-27T:\n", "s.toml:1:3: d: a date"},
+        {"friction = 07:32:00\n", "s.toml:1:14: friction: expected a number, found more text after the value"},
+        {"pat= 618--[---- 6]\n", "s.toml:1:11: pat: more text after the value"},
+        {"pyp1th.n = [}1\n", "s.toml:1:7: pyp1th: a dotted key"},
     };
     for (const auto& [text, start] : cases) {
         INFO("text " << text);
-        REQUIRE(starts_with(refused_scene(text), start));
+        const std::string m = refused_scene(text);
+        INFO("message " << m);
+        REQUIRE(starts_with(m, start));
     }
     // Non-ASCII text where TOML allows it, in strings and comments, still reads.
     Scene s;

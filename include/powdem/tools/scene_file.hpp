@@ -2,10 +2,12 @@
 /// @file
 /// Scene files: TOML (`name = value` lines with a ParameterTable's names), read by toml++
 /// (Debian's `libtomlplusplus-dev`; link `tomlplusplus::tomlplusplus` or build it header-only).
-/// Every error says file:line:column: a TOML syntax error, a duplicate key (TOML forbids them),
-/// an unknown key, a table or array where a value belongs, a wrong type (a float for an integer,
-/// a string for a number) or a value outside its range; files above a size limit are refused
-/// before they are read.
+/// A scene is flat TOML: comments and `name = value` lines with one-line strings, numbers and
+/// booleans; tables, arrays, dotted keys, multi-line strings and dates are refused before toml++
+/// parses (detail/flat_toml_scan.hpp says why). Every error says file:line:column: a syntax
+/// error, a duplicate key (TOML forbids them), an unknown key, a wrong type (a float for an
+/// integer, a string for a number) or a value outside its range; files above a size limit are
+/// refused before they are read.
 
 #include <algorithm>
 #include <cerrno>
@@ -22,6 +24,7 @@
 #include <toml++/toml.h>
 
 #include "powdem/core/error.hpp"
+#include "powdem/tools/detail/flat_toml_scan.hpp"
 #include "powdem/tools/parameter_table.hpp"
 
 namespace powdem {
@@ -51,11 +54,20 @@ inline const char* toml_type_name(toml::node_type t) {
     }
 }
 
+// What a parameter of this kind needs in a scene file.
+inline std::string expected_value(ParameterKind kind) {
+    switch (kind) {
+        case ParameterKind::real: return "a number";
+        case ParameterKind::integer: return "an integer";
+        case ParameterKind::flag: return "a boolean (true or false)";
+        default: return "a string";
+    }
+}
+
 // The node's value as the text Parameter::assign parses, or empty with expected set.
-inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::string& text, const char*& expected) {
+inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::string& text) {
     switch (kind) {
         case ParameterKind::real:
-            expected = "a number";
             if (const auto* v = node.as_floating_point()) {
                 text = format_readable(v->get());  // shortest round trip: the same double back
                 return true;
@@ -66,7 +78,6 @@ inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::st
             }
             return false;
         case ParameterKind::integer:
-            expected = "an integer";
             if (const auto* v = node.as_integer()) {
                 text = std::to_string(v->get());
                 return true;
@@ -74,14 +85,12 @@ inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::st
             return false;
         case ParameterKind::choice:
         case ParameterKind::text:
-            expected = "a string";
             if (const auto* v = node.as_string()) {
                 text = v->get();
                 return true;
             }
             return false;
         case ParameterKind::flag:
-            expected = "a boolean (true or false)";
             if (const auto* v = node.as_boolean()) {
                 text = v->get() ? "true" : "false";
                 return true;
@@ -89,79 +98,6 @@ inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::st
             return false;
     }
     return false;
-}
-
-// A scan before toml++ sees the text, for what a scene never holds and toml++ 3.3 (Debian 12)
-// mishandles: it nests one table per part of a dotted key (`a.b.c = 1`, `[a.b.c]`) without
-// limit, so tens of thousands of parts overflow the stack; it reaches __builtin_unreachable on a
-// non-ASCII character outside a string, or after a backslash in a string; and it assumes digits
-// it does not check in times. So: keys of more than 64 parts, non-ASCII or control characters
-// outside strings and comments, a backslash before a non-ASCII character, and dates and times
-// (no scene value is one) are refused with their place. The scan knows just enough TOML: strings
-// (one- and three-quote, basic and literal), comments, and where keys stand (a line's start, a
-// table header, after '{' or ',' in an inline table) as opposed to values.
-inline void refuse_unsafe_scene_text(std::string_view text, std::string_view source) {
-    constexpr int parts_limit = 64;
-    std::size_t line = 1, line_start = 0;
-    std::vector<char> nest;  // the arrays '[' and inline tables '{' a value is inside
-    bool in_key = true;
-    int dots = 0;
-    auto refuse = [&](std::size_t at, const std::string& what) {
-        throw invalid_parameter(std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(at - line_start + 1) + ": " + what);
-    };
-    const std::size_t bom = text.starts_with("\xef\xbb\xbf") ? 3 : 0;  // a UTF-8 byte order mark, which TOML allows
-    for (std::size_t i = bom; i < text.size(); ++i) {
-        const char ch = text[i];
-        const auto byte = static_cast<unsigned char>(ch);
-        if (byte >= 0x80) refuse(i, "a non-ASCII character outside a string or comment");
-        if ((byte < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') || byte == 0x7f) {
-            refuse(i, "a control character (code " + std::to_string(int(byte)) + ")");
-        }
-        if (ch == '\n') {
-            ++line;
-            line_start = i + 1;
-            if (nest.empty()) in_key = true, dots = 0;
-        } else if (ch == '#') {
-            const std::size_t end = text.find('\n', i);
-            if (end == std::string_view::npos) break;
-            i = end - 1;  // the newline is handled next
-        } else if (ch == '"' || ch == '\'') {
-            const bool triple = text.compare(i, 3, std::string(3, ch)) == 0;
-            std::size_t j = i + (triple ? 3 : 1);
-            while (j < text.size()) {
-                if (ch == '"' && text[j] == '\\') {
-                    if (j + 1 < text.size() && static_cast<unsigned char>(text[j + 1]) >= 0x80) {
-                        refuse(j, "a backslash before a non-ASCII character in a string");
-                    }
-                    j += 2;
-                    continue;
-                }
-                if (text[j] == '\n') {
-                    if (!triple) break;  // an unterminated string: the parser reports it
-                    ++line;
-                    line_start = j + 1;
-                }
-                if (triple ? text.compare(j, 3, std::string(3, ch)) == 0 : text[j] == ch) break;
-                ++j;
-            }
-            i = (j < text.size() && text[j] == '\n') ? j - 1 : j + (triple ? 2 : 0);
-        } else if (in_key) {
-            if (ch == '.' && ++dots > parts_limit) {
-                refuse(i, "a key of more than " + std::to_string(parts_limit) + " dotted parts: a scene holds flat `name = value` lines");
-            }
-            if (ch == '=') in_key = false, dots = 0;
-            if (ch == '}' && !nest.empty()) nest.pop_back(), in_key = false;  // an empty inline table
-        } else if (ch == ':' || (ch == '-' && i >= 4 && text.substr(i - 4, 4).find_first_not_of("0123456789") == std::string_view::npos)) {
-            refuse(i, "a date or time: no scene value is one");
-        } else if (ch == '[' || ch == '{') {
-            nest.push_back(ch);
-            if (ch == '{') in_key = true, dots = 0;
-        } else if ((ch == ']' || ch == '}') && !nest.empty()) {
-            nest.pop_back();
-        } else if (ch == ',' && !nest.empty() && nest.back() == '{') {
-            in_key = true, dots = 0;
-        }
-    }
 }
 
 }  // namespace detail
@@ -174,7 +110,10 @@ inline void read_scene_text(std::string_view text, std::string_view source, cons
         throw invalid_parameter(std::string(source) + ": the scene file is " + std::to_string(text.size()) +
                                 " bytes, above the limit of " + std::to_string(size_limit) + " bytes");
     }
-    detail::refuse_unsafe_scene_text(text, source);
+    detail::require_flat_toml(text, source, [&table](std::string_view name) {  // only the flat shape reaches toml++ (see there why)
+        const Parameter* p = table.find(name);
+        return p == nullptr ? std::string() : detail::expected_value(p->kind);
+    });
     toml::table root;
     try {
         root = toml::parse(text, source);
@@ -202,9 +141,8 @@ inline void read_scene_text(std::string_view text, std::string_view source, cons
             throw invalid_parameter(where + ": run control, not part of a scene: pass --" + p->name + " on the command line");
         }
         std::string value;
-        const char* expected = "";
-        if (!detail::scene_value_text(node, p->kind, value, expected)) {
-            throw invalid_parameter(where + ": expected " + expected + ", found " + detail::toml_type_name(node.type()));
+        if (!detail::scene_value_text(node, p->kind, value)) {
+            throw invalid_parameter(where + ": expected " + detail::expected_value(p->kind) + ", found " + detail::toml_type_name(node.type()));
         }
         p->assign(value, where);
     }
