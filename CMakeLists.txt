@@ -41,6 +41,7 @@ option(POWDEM_WERROR "Treat warnings as errors in powdem's own tests/examples/be
 set(POWDEM_ARCH "native" CACHE STRING
     "-march value (with -ffp-contract=off) for powdem's own tests/examples/benchmarks (empty: the compiler's default, baseline x86-64)")
 option(POWDEM_BUILD_DOCS "Define the `docs` target (Doxygen HTML reference), if Doxygen is found" ${PROJECT_IS_TOP_LEVEL})
+option(POWDEM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; their tests have the label fuzz)" OFF)
 option(POWDEM_TEST_STANDALONE_EXAMPLES
        "CTest also builds examples/ standalone against the installed package (label package)" ON)
 
@@ -140,6 +141,10 @@ endif()
 if(POWDEM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+if(POWDEM_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   set(_powdem_docs OFF)
@@ -147,6 +152,6 @@ if(PROJECT_IS_TOP_LEVEL)
     set(_powdem_docs ON)
   endif()
   message(STATUS "powdem ${PROJECT_VERSION}: tests=${POWDEM_BUILD_TESTS} examples=${POWDEM_BUILD_EXAMPLES} "
-                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} docs=${_powdem_docs} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
+                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} fuzzers=${POWDEM_BUILD_FUZZERS} docs=${_powdem_docs} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
                  "build type=${CMAKE_BUILD_TYPE}")
 endif()

@@ -13,6 +13,12 @@ POWDEM_APT_PACKAGES=(
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
   python3-matplotlib parallel
   doxygen   # the HTML reference: the `docs` target and its test powdem.docs
+  libtomlplusplus-dev  # toml++ 3.3: the tools' scene files
+  # The fuzz stage (fuzz/, POWDEM_BUILD_FUZZERS): clang and the libFuzzer runtime behind
+  # -fsanitize=fuzzer, libclang_rt.fuzzer-x86_64.a, which is in libclang-rt-14-dev (only a
+  # Recommends of clang, and the install below skips recommends); libfuzzer-14-dev is the
+  # standalone libFuzzer.a of the same release.
+  clang libclang-rt-14-dev libfuzzer-14-dev
 )
 
 POWDEM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Writes the generated seeds of fuzz/corpus/fuzz_checkpoint/: real checkpoints of a 20-particle
+# powdem-compact run (the default scene, which fuzz_checkpoint.cpp's seed_scene() mirrors), one
+# per protocol phase, and the --save-compacted state at D0. Rows every 2000 steps keep them small.
+#
+#   fuzz/make_checkpoint_seeds.sh build/bin/powdem-compact fuzz/corpus/fuzz_checkpoint
+set -euo pipefail
+exe="$(realpath "$1")"
+dest="$(realpath "$2")"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+common=(--particles 20 --observe-every 2000 --checkpoint-every 500 --no-plot --quiet)
+cd "$work"
+# Step 1000: the gas phase; 42500: the settle hold after unloading (the run has ~46000 steps).
+for step in 1000 42500; do
+  rc=0
+  "$exe" "${common[@]}" --stop-after "$step" --out "stop$step" >/dev/null || rc=$?
+  if ((rc != 4)); then
+    echo "make_checkpoint_seeds.sh: --stop-after $step exited with $rc, expected 4 (stopped)" >&2
+    exit 1
+  fi
+  cp "stop$step/checkpoint.ckpt" "$dest/step$step.ckpt"
+done
+"$exe" "${common[@]}" --out compacted --save-compacted "$dest/compacted.ckpt" >/dev/null
+ls -l "$dest"
