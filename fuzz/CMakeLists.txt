@@ -1,6 +1,8 @@
 # libFuzzer targets (POWDEM_BUILD_FUZZERS=ON, clang only): the inputs a user hands the tools.
 #
 #   fuzz_checkpoint    bytes -> read_checkpoint, powdem-compact's sections, Simulation + restore_state
+#   fuzz_scene         bytes -> read_scene_text with powdem-compact's table, validate_scene, round trip
+#   fuzz_command_line  NUL-separated bytes -> powdem_compact::parse_command_line, round trip
 #
 # Each target is built with -fsanitize=fuzzer,address,undefined -g -O1 and registered as CTest
 # tests with the label `fuzz`:
@@ -50,6 +52,13 @@ endif()
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# toml++ header-only (TOML_HEADER_ONLY=1), not Debian's shared library, which is built without
+# sanitizers or coverage: compiled into the targets, the parser is instrumented like our code.
+find_package(tomlplusplus REQUIRED)
+get_target_property(_powdem_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+add_library(powdem_fuzz_toml INTERFACE)
+target_include_directories(powdem_fuzz_toml SYSTEM INTERFACE ${_powdem_toml_include})
+target_compile_definitions(powdem_fuzz_toml INTERFACE TOML_HEADER_ONLY=1)
 include("${PROJECT_SOURCE_DIR}/cmake/PowdemDevOptions.cmake")  # warnings and -march, as for the tests
 
 set(_powdem_fuzz_runner "${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake")
@@ -97,3 +106,6 @@ endfunction()
 
 powdem_add_fuzzer(fuzz_checkpoint SOURCES fuzz_checkpoint.cpp DICT dict/checkpoint.dict
                   LIBRARIES CLI11::CLI11 nlohmann_json::nlohmann_json)
+powdem_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp DICT dict/toml.dict LIBRARIES powdem_fuzz_toml nlohmann_json::nlohmann_json)
+powdem_add_fuzzer(fuzz_command_line SOURCES fuzz_command_line.cpp DICT dict/command_line.dict
+                  LIBRARIES powdem_fuzz_toml CLI11::CLI11 nlohmann_json::nlohmann_json)

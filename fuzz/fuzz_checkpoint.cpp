@@ -12,12 +12,14 @@
 //
 // What counts as a finding. Caught (documented refusals): powdem::invalid_parameter, which
 // includes powdem::checkpoint_error (read_checkpoint, CheckpointSections::get_value/get_values,
-// the Simulation constructor, restore_state), and nlohmann::json::exception for the scene record,
-// which the tool parses with nlohmann::ordered_json::parse. Everything else is a finding: a crash,
-// an ASan/UBSan report, a leak, a timeout, an out-of-memory, and any other exception type
-// (std::bad_alloc, std::length_error, std::out_of_range, powdem::numerical_failure, ...): the
-// reader promises to refuse a bad file by name before allocating for it, and the tool turns only
-// invalid_parameter into "bad input" (exit code 2).
+// the Simulation constructor, restore_state); nlohmann::json::exception for the scene record,
+// which the tool parses with nlohmann::ordered_json::parse; and powdem::SimulationFailure from the
+// Simulation constructor only, whose first force evaluation reports a runaway overlap of the
+// stored positions that way (powdem-compact turns every exception of a restore into bad input,
+// exit code 2). Everything else is a finding: a crash, an ASan/UBSan report, a leak, a timeout,
+// an out-of-memory, and any other exception type, or one of these from elsewhere
+// (std::bad_alloc, std::length_error, std::out_of_range, a SimulationFailure of restore_state,
+// ...): the reader promises to refuse a bad file by name before allocating for it.
 //
 // The simulation type is powdem-compact's default scene (ElasticPlasticAdhesive<paper> +
 // CoulombFriction, LocalDamping, double): the type the seed checkpoints were written with
@@ -31,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -48,6 +51,7 @@
 #include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/io/checkpoint.hpp"
 #include "powdem/simulation/simulation.hpp"
+#include "powdem/simulation/simulation_failure.hpp"
 
 #include "experiment.hpp"
 #include "scene.hpp"
@@ -127,6 +131,9 @@ std::string repaired(std::string bytes) {
 
 // --- what powdem-compact does with a checkpoint ---------------------------------------------
 
+// POWDEM_FUZZ_VERBOSE=1: print each refusal (to see how far the seeds get).
+const bool verbose = std::getenv("POWDEM_FUZZ_VERBOSE") != nullptr;
+
 // One name per section the tool reads (experiment.hpp: save / restore).
 void read_tool_sections(const powdem::CheckpointSections& c, powdem::CompactionProtocol<Sim>& protocol,
                         powdem::StagePosition& at) {
@@ -138,7 +145,7 @@ void read_tool_sections(const powdem::CheckpointSections& c, powdem::CompactionP
     at = c.get_value<powdem::StagePosition>("powdem.stage_position");
 }
 
-// Experiment::restore on the bytes: either inputs record ("powdem-compact.scene", a checkpoint
+// Experiment::restore_checked on the bytes: either inputs record ("powdem-compact.scene", a checkpoint
 // of --checkpoint-every, or "powdem-compact.compaction", a --save-compacted file).
 void restore_like_the_tool(const std::string& bytes) {
     std::istringstream in(bytes);
@@ -164,16 +171,20 @@ void restore_like_the_tool(const std::string& bytes) {
     settings.threads = 1;
     settings.reorder_particles = true;
     const bool adhesive = scene.adhesion_during_compaction || protocol.adhesive_at(at);
-    Sim sim(Model(powdem::ElasticPlasticAdhesive<double, powdem::AdhesionModel::paper>{},
-                  powdem::CoulombFriction<double>{scene.friction}),
-            adhesive ? wet : dry,
-            powdem::PeriodicCell<double>(ck.state.cell_matrix), ck.state.particles.position, ck.state.particles.radius,
-            ck.state.particles.species, powdem::LocalDamping<double>(scene.damping), settings);
-    sim.restore_state(ck.state);
+    std::optional<Sim> sim;
+    try {
+        sim.emplace(Model(powdem::ElasticPlasticAdhesive<double, powdem::AdhesionModel::paper>{},
+                          powdem::CoulombFriction<double>{scene.friction}),
+                    adhesive ? wet : dry, powdem::PeriodicCell<double>(ck.state.cell_matrix), ck.state.particles.position,
+                    ck.state.particles.radius, ck.state.particles.species, powdem::LocalDamping<double>(scene.damping),
+                    settings);
+    } catch (const powdem::SimulationFailure& e) {
+        // The first force evaluation found the stored positions overlapping beyond max_overlap_ratio.
+        if (verbose) std::fprintf(stderr, "fuzz_checkpoint: the Simulation constructor: %s\n", e.what());
+        return;
+    }
+    sim->restore_state(ck.state);
 }
-
-// POWDEM_FUZZ_VERBOSE=1: print each refusal (to see how far the seeds get).
-const bool verbose = std::getenv("POWDEM_FUZZ_VERBOSE") != nullptr;
 
 void try_one(const std::string& bytes, const char* form) {
     try {

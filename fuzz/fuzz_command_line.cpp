@@ -71,6 +71,8 @@ struct SceneFile {
 };
 
 const SceneFile* scene_file = nullptr;
+// POWDEM_FUZZ_VERBOSE=1: print each refusal (to see which seeds are accepted).
+const bool verbose = std::getenv("POWDEM_FUZZ_VERBOSE") != nullptr;
 
 }  // namespace
 
@@ -102,14 +104,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     powdem_compact::Scene s;
     try {
         s = powdem_compact::parse_command_line(static_cast<int>(args.size()), argv.data());
-    } catch (const CLI::ParseError&) {
+    } catch (const CLI::ParseError& e) {
+        if (verbose) std::fprintf(stderr, "fuzz_command_line: CLI::ParseError %s: %s\n", e.get_name().c_str(), e.what());
         return 0;  // syntax, --help, --version
-    } catch (const powdem::invalid_parameter&) {
+    } catch (const powdem::invalid_parameter& e) {
+        if (verbose) std::fprintf(stderr, "fuzz_command_line: refused: %s\n", e.what());
         return 0;  // a value or a combination refused by name
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fuzz_command_line: undocumented exception %s: %s\n", typeid(e).name(), e.what());
         std::abort();
     }
+    if (verbose) std::fprintf(stderr, "fuzz_command_line: accepted\n");
     powdem_fuzz::require_scene_round_trip("fuzz_command_line", s);
     return 0;
 }

@@ -25,17 +25,23 @@
 #include "scene.hpp"
 #include "scene_round_trip.hpp"
 
+// POWDEM_FUZZ_VERBOSE=1: print each refusal (to see which seeds are accepted).
+static const bool verbose = std::getenv("POWDEM_FUZZ_VERBOSE") != nullptr;
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     powdem_compact::Scene s;
     try {
         powdem::read_scene_text(text, "fuzz.toml", powdem_compact::scene_parameters(s));
-    } catch (const powdem::invalid_parameter&) {
-        return 0;  // refused with a message: the expected outcome for most inputs
+    } catch (const powdem::invalid_parameter& e) {
+        // Refused with a message: the expected outcome for most inputs.
+        if (verbose) std::fprintf(stderr, "fuzz_scene: refused: %s\n", e.what());
+        return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fuzz_scene: undocumented exception %s: %s\n", typeid(e).name(), e.what());
         std::abort();
     }
+    if (verbose) std::fprintf(stderr, "fuzz_scene: accepted\n");
     powdem_fuzz::require_scene_round_trip("fuzz_scene", s);
     try {
         powdem_compact::validate_scene(s);
