@@ -52,13 +52,21 @@ endif()
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# toml++ header-only (TOML_HEADER_ONLY=1), not Debian's shared library, which is built without
-# sanitizers or coverage: compiled into the targets, the parser is instrumented like our code.
+# toml++: by default Debian's shared library, as the tools link it, so that the fuzzers test what
+# the tools run. toml++ 3.3.0 itself has undefined behaviour and failing assertions on some inputs
+# (fuzz/README.md, fuzz/regressions/fuzz_scene/toml_*), fixed upstream after 3.3.0 and beyond
+# powdem's reach on Debian 12; POWDEM_FUZZ_TOML_FROM_SOURCE=ON compiles it header-only into the
+# targets, instrumented (coverage, ASan, UBSan, its assertions on), to fuzz toml++ as well.
+option(POWDEM_FUZZ_TOML_FROM_SOURCE "Compile toml++ into the fuzz targets, instrumented (finds toml++ 3.3.0's own bugs)" OFF)
 find_package(tomlplusplus REQUIRED)
-get_target_property(_powdem_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 add_library(powdem_fuzz_toml INTERFACE)
-target_include_directories(powdem_fuzz_toml SYSTEM INTERFACE ${_powdem_toml_include})
-target_compile_definitions(powdem_fuzz_toml INTERFACE TOML_HEADER_ONLY=1)
+if(POWDEM_FUZZ_TOML_FROM_SOURCE)
+  get_target_property(_powdem_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(powdem_fuzz_toml SYSTEM INTERFACE ${_powdem_toml_include})
+  target_compile_definitions(powdem_fuzz_toml INTERFACE TOML_HEADER_ONLY=1)
+else()
+  target_link_libraries(powdem_fuzz_toml INTERFACE tomlplusplus::tomlplusplus)
+endif()
 include("${PROJECT_SOURCE_DIR}/cmake/PowdemDevOptions.cmake")  # warnings and -march, as for the tests
 
 set(_powdem_fuzz_runner "${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake")

@@ -8,8 +8,10 @@
 //     ASan/UBSan report, a leak, a timeout (the reader has a size limit, so no input may be slow);
 //   - an accepted scene whose resolved scene.toml does not read back into the same scene
 //     (scene_round_trip.hpp): the file a run writes must rerun it.
-// toml++ is compiled header-only into this target (not Debian's shared library) so that its
-// parser is instrumented too: coverage guides the fuzzer into it and ASan/UBSan watch it.
+// toml++ is Debian's shared library, as powdem-compact links it (not instrumented: coverage
+// guides the fuzzer through powdem's reader, not through toml++'s lexer); with
+// POWDEM_FUZZ_TOML_FROM_SOURCE=ON it is compiled into this target and watched too
+// (fuzz/CMakeLists.txt).
 
 #include <cstddef>
 #include <cstdint>
