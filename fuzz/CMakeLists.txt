@@ -52,12 +52,12 @@ endif()
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# toml++: by default Debian's shared library, as the tools link it, so that the fuzzers test what
-# the tools run. toml++ 3.3.0 itself has undefined behaviour and failing assertions on some inputs
-# (fuzz/README.md, fuzz/regressions/fuzz_scene/toml_*), fixed upstream after 3.3.0 and beyond
-# powdem's reach on Debian 12; POWDEM_FUZZ_TOML_FROM_SOURCE=ON compiles it header-only into the
-# targets, instrumented (coverage, ASan, UBSan, its assertions on), to fuzz toml++ as well.
-option(POWDEM_FUZZ_TOML_FROM_SOURCE "Compile toml++ into the fuzz targets, instrumented (finds toml++ 3.3.0's own bugs)" OFF)
+# toml++: by default compiled header-only into the targets (TOML_HEADER_ONLY=1), instrumented like
+# our code (coverage, ASan, UBSan, its assertions on), so that the fuzzers also check that
+# read_scene_text's scan keeps from toml++ 3.3.0 what it mishandles (fuzz/README.md,
+# fuzz/regressions/fuzz_scene/toml_*). POWDEM_FUZZ_TOML_FROM_SOURCE=OFF links Debian's shared
+# library instead, as the tools do (built by GCC without sanitizers or coverage).
+option(POWDEM_FUZZ_TOML_FROM_SOURCE "Compile toml++ into the fuzz targets, instrumented (OFF: link Debian's shared library, as the tools do)" ON)
 find_package(tomlplusplus REQUIRED)
 add_library(powdem_fuzz_toml INTERFACE)
 if(POWDEM_FUZZ_TOML_FROM_SOURCE)

@@ -8,10 +8,10 @@
 //     ASan/UBSan report, a leak, a timeout (the reader has a size limit, so no input may be slow);
 //   - an accepted scene whose resolved scene.toml does not read back into the same scene
 //     (scene_round_trip.hpp): the file a run writes must rerun it.
-// toml++ is Debian's shared library, as powdem-compact links it (not instrumented: coverage
-// guides the fuzzer through powdem's reader, not through toml++'s lexer); with
-// POWDEM_FUZZ_TOML_FROM_SOURCE=ON it is compiled into this target and watched too
-// (fuzz/CMakeLists.txt).
+// toml++ is compiled into this target (POWDEM_FUZZ_TOML_FROM_SOURCE, fuzz/CMakeLists.txt), so its
+// parser is instrumented too: coverage guides the fuzzer into it and ASan/UBSan and its own
+// assertions watch it. toml++ 3.3.0 mishandles some inputs; read_scene_text must refuse those
+// before toml++ sees them.
 
 #include <cstddef>
 #include <cstdint>
