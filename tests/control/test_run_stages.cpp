@@ -157,3 +157,18 @@ TEST_CASE("run_stages: no checkpoint on a stage's last step; step limits; unreso
     REQUIRE_THROWS_AS(run_stages(tiny, std::span(fresh)), UnresolvableStrainIncrement);
     REQUIRE(tiny.steps == 0);
 }
+
+TEST_CASE("run_stages refuses a start position that no run could have saved", "[control]") {
+    // A checkpoint's StagePosition is plain bytes: an 'entered' byte other than 0 or 1, or a
+    // stage past the last, is refused before any step (fuzz_checkpoint's regression inputs).
+    std::vector<std::string> log;
+    auto stages = two_stages(&log);
+    FakeSimulation sim;
+    REQUIRE_THROWS_AS(run_stages(sim, std::span(stages), [](const FakeSimulation&, std::size_t) {}, Recorder{&log, 0, 0, {}, {}},
+                                 StagePosition{0, 3, 2}),
+                      invalid_parameter);
+    REQUIRE_THROWS_AS(run_stages(sim, std::span(stages), [](const FakeSimulation&, std::size_t) {}, Recorder{&log, 0, 0, {}, {}},
+                                 StagePosition{3, 0, 0}),
+                      invalid_parameter);
+    REQUIRE(sim.step_count() == 0);
+}

@@ -567,3 +567,13 @@ TEST_CASE("Checkpoint files are replaced atomically and checked on load", "[io][
     }
     REQUIRE_THROWS_WITH(load_checkpoint<State>(file), Catch::Contains("state.ckpt") && Catch::Contains("truncated"));
 }
+
+TEST_CASE("Checkpoint sections: a byte other than 0 or 1 is never read as a bool", "[io][checkpoint]") {
+    // Found by fuzz_checkpoint: a crafted section (checksums recomputed) with the byte 2 where a
+    // bool was stored made get_value<bool> produce an invalid bool (undefined behaviour).
+    CheckpointSections c;
+    c.put("flag", std::string(1, '\2'));
+    c.put("good", std::string(1, '\1'));
+    REQUIRE_THROWS_AS(c.get_value<bool>("flag"), checkpoint_error);
+    REQUIRE(c.get_value<bool>("good"));
+}

@@ -202,7 +202,7 @@ StagesResult run_stages(Sim& sim, std::span<Stage<Sim>> stages, Obs&& observer =
     }
     for (std::size_t k = from.stage; k < stages.size(); ++k) {
         Stage<Sim>& st = stages[k];
-        const bool resumed = k == from.stage && from.entered;
+        const bool resumed = k == from.stage && require_flag("StagePosition::entered", from.entered);
         StageEvent ev{k, st.name, StageEventKind::begun, resumed ? from.stage_steps : 0, false, RunOutcome::stopped};
         const std::uint64_t before = ev.stage_steps;
         auto stopped_at = [&](StagePosition at) {

@@ -55,7 +55,7 @@ concept LoadingStage = requires(S& s, const Sim& view, Sim& sim) {
 struct StagePosition {
     std::size_t stage = 0;
     std::uint64_t stage_steps = 0;
-    bool entered = false;
+    std::uint8_t entered = 0;  ///< 1 once the stage's on_begin ran (a byte, not bool: a checkpoint holds it)
 };
 
 }  // namespace powdem

@@ -44,7 +44,7 @@ struct PressureMinimumState {
     T minimum = T(0);             ///< the most negative (smoothed) pressure accepted so far, Pa
     T smoothed = T(0);            ///< the exponentially smoothed pressure, Pa
     std::uint64_t minimum_step = 0;
-    bool started = false;
+    std::uint8_t started = 0;     ///< 1 once the pressure went negative (a byte: see require_flag)
 };
 
 template <Real T>
@@ -72,11 +72,11 @@ struct PassPressureMinimum {
     /// The tracked state as plain data.
     [[nodiscard]] state_type state() const noexcept { return {minimum, smoothed, minimum_step, started}; }
     /// Continues from a state() of an earlier run: the same decisions follow.
-    void restore(const state_type& s) noexcept {
+    void restore(const state_type& s) {
         minimum = s.minimum;
         smoothed = s.smoothed;
         minimum_step = s.minimum_step;
-        started = s.started;
+        started = require_flag("PressureMinimumState::started", s.started);
     }
 };
 

@@ -68,7 +68,7 @@ struct ProportionalUnloading {
 // then x3 is strained only slowly (slow_fraction e0) while x1 and x2 unload at e0.
 /// The plain-data state of a NonProportionalUnloading: which phase of Eq. 23 it is in.
 struct NonProportionalUnloadingState {
-    bool axial_phase = true;
+    std::uint8_t axial_phase = 1;  ///< 1 while x3 unloads alone (a byte: see require_flag)
 };
 
 template <Real T>
@@ -101,7 +101,7 @@ struct NonProportionalUnloading {
     }
     /// The phase as plain data; restore() continues from it.
     [[nodiscard]] state_type state() const noexcept { return {axial_phase}; }
-    void restore(const state_type& s) noexcept { axial_phase = s.axial_phase; }
+    void restore(const state_type& s) { axial_phase = require_flag("NonProportionalUnloadingState::axial_phase", s.axial_phase); }
 };
 
 // A servo on the diagonal of the stress: directions with a target move at

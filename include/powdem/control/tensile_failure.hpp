@@ -99,7 +99,7 @@ public:
     [[nodiscard]] state_type state() const noexcept {
         return {smooth_.threshold, reference_coordination_, reference_volume_, raw_.state(), smooth_.state(), density_, coordination_, reason_};
     }
-    void restore(const state_type& s) noexcept {
+    void restore(const state_type& s) {
         smooth_.threshold = s.threshold;
         reference_coordination_ = s.reference_coordination;
         reference_volume_ = s.reference_volume;

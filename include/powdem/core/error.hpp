@@ -6,6 +6,7 @@
 //   powdem: youngs_modulus = -1 is outside the allowed range (0, +inf)
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -64,6 +65,17 @@ T require_in_range(std::string_view name, T value, T lo, Bound lo_kind, T hi, Bo
                                 detail::format_range(lo, lo_kind, hi, hi_kind));
     }
     return value;
+}
+
+// A yes/no stored as a byte (0 or 1) in plain-data states that checkpoints hold: reading a byte
+// other than 0 or 1 as a bool is undefined behaviour, so states store a byte and restoring them
+// refuses any other value.
+inline bool require_flag(std::string_view name, std::uint8_t value) {
+    if (value > 1) {
+        throw invalid_parameter("powdem: " + std::string(name) + " = " + std::to_string(int(value)) +
+                                " is not a yes/no flag (0 or 1): the state is corrupt");
+    }
+    return value == 1;
 }
 
 // (0, +inf): finite and strictly positive.

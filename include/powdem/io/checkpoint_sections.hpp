@@ -90,6 +90,7 @@ public:
                                    std::to_string(bytes.size()) + " bytes, but " + detail::type_name<V>() +
                                    " has " + std::to_string(sizeof(V)));
         }
+        if constexpr (std::is_same_v<V, bool>) require_bool_bytes(name, bytes);  // a byte other than 0 or 1 is no bool
         V v{};
         std::memcpy(static_cast<void*>(&v), bytes.data(), sizeof(V));
         return v;
@@ -126,6 +127,15 @@ public:
     friend bool operator==(const CheckpointSections&, const CheckpointSections&) = default;  ///< same names, same bytes
 
 private:
+    static void require_bool_bytes(std::string_view name, const std::string& bytes) {
+        for (const char c : bytes) {
+            if (c != 0 && c != 1) {
+                throw checkpoint_error("powdem: checkpoint section '" + std::string(name) + "' holds the byte " +
+                                       std::to_string(int(static_cast<unsigned char>(c))) + " where a bool (0 or 1) belongs");
+            }
+        }
+    }
+
     map_type sections_;
 };
 
