@@ -76,3 +76,9 @@
 #include "powdem/simulation/simulation.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
 #include "powdem/simulation/simulation_fingerprint.hpp"
+
+// tools/: scene_file.hpp (toml++) and command_line.hpp (CLI11) are left out, so that this header
+// needs only Eigen and Boost; include them directly.
+#include "powdem/tools/parameter_table.hpp"
+#include "powdem/tools/plot_script.hpp"
+#include "powdem/tools/strict_number.hpp"

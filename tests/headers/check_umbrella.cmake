@@ -1,6 +1,7 @@
 # cmake -DINCLUDE_DIR=<repo>/include -P check_umbrella.cmake
 #
-# Passes when powdem/powdem.hpp reaches every public header outside detail/ folders through
+# Passes when powdem/powdem.hpp reaches every public header outside detail/ folders (but the two
+# of tools/ that need toml++ or CLI11) through
 # #include "powdem/..." (or <powdem/...>) lines, following included powdem headers
 # transitively. Preprocessor conditionals are not evaluated: a line counts wherever it is.
 # Prints POWDEM_UMBRELLA_MISSING (CTest reports the test as skipped) if there is no umbrella yet.
@@ -36,8 +37,11 @@ endwhile()
 file(GLOB_RECURSE _public RELATIVE "${INCLUDE_DIR}" "${INCLUDE_DIR}/powdem/*.hpp")
 list(SORT _public)
 set(_missing "")
+# The headers that need a library outside powdem's core dependencies (toml++, CLI11): a user
+# includes them directly, so that powdem.hpp needs only Eigen and Boost (docs/architecture.md).
+set(_optional_dependency_headers "powdem/tools/scene_file.hpp" "powdem/tools/command_line.hpp")
 foreach(_header IN LISTS _public)
-  if(_header MATCHES "(^|/)detail/" OR _header STREQUAL _umbrella)
+  if(_header MATCHES "(^|/)detail/" OR _header STREQUAL _umbrella OR _header IN_LIST _optional_dependency_headers)
     continue()
   endif()
   if(NOT _header IN_LIST _seen)
