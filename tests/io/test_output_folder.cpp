@@ -188,11 +188,15 @@ TEST_CASE("A claim that cannot use the path names the option and the reason and 
     // claim() created are removed again.
     const auto nested = dir.path / "new" / "deeper";
     std::string no_descriptor;
+    bool limited = false;
     {
+        // No Catch assertion while no descriptor is free: UBSan's vptr check in Catch's
+        // expression objects needs one and reports a false "invalid vptr" without it.
         powdem::test::NoFreeDescriptor limit;
-        REQUIRE(limit.ok());
-        no_descriptor = refusal([&] { OutputFolder::claim(nested, options); });
+        limited = limit.ok();
+        if (limited) no_descriptor = refusal([&] { OutputFolder::claim(nested, options); });
     }
+    REQUIRE(limited);
     INFO(no_descriptor);
     REQUIRE(no_descriptor == "--output-folder '" + nested.string() + "': cannot write in the folder (Too many open files)");
     INFO(listing(dir.path));
