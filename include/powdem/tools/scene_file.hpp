@@ -15,7 +15,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -64,7 +63,7 @@ inline std::string expected_value(ParameterKind kind) {
     }
 }
 
-// The node's value as the text Parameter::assign parses, or empty with expected set.
+// The node's value as the text Parameter::assign parses; false when its TOML type is not the kind's.
 inline bool scene_value_text(const toml::node& node, ParameterKind kind, std::string& text) {
     switch (kind) {
         case ParameterKind::real:
