@@ -50,6 +50,7 @@ QS_UNBALANCED = 2e-2
 
 # powdem-compact's defaults of the options the study sets: runs that differ only by restating a
 # default are one run (the default scene appears in every series).
+CONSTANT_RATE = ["--compaction-control", "constant", "--gas-rate-factor", "10"]
 DEFAULTS = {"--particles": "400", "--relative-density": "0.8", "--strain-rate": "300", "--mass-scaling": "1",
             "--time-step-safety": "0.2", "--damping": "0.3", "--skin": "0.2", "--final-rate-factor": "0.01",
             "--precision": "double", "--seed": "1"}
@@ -125,7 +126,9 @@ def canonical(options):
 def job_line(exe, folder, options):
     """Skips a run with a summary or a recorded exit code (deterministic failures are not rerun)."""
     q = shlex.quote
-    cmd = " ".join(q(c) for c in [exe, *options, "--quiet", "--no-plot", "--force", "--out", str(folder)])  # --force: a run without a summary is redone
+    # The study is of the constant-rate protocol with its gas phase (powdem-compact's default before issue 15),
+    # whose --strain-rate is the rate of every stage; RESULTS.md was measured with it.
+    cmd = " ".join(q(c) for c in [exe, *options, *CONSTANT_RATE, "--quiet", "--no-plot", "--force", "--out", str(folder)])  # --force: a run without a summary is redone
     if Path("/usr/bin/time").is_file():  # CPU seconds beside the wall time: the machine may be shared
         cmd = f"/usr/bin/time -f '%U %S' -o {q(str(folder))}.time " + cmd
     return (f"test -f {q(str(folder / 'summary.json'))} || test -f {q(str(folder))}.rc || "

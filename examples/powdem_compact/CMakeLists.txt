@@ -96,6 +96,21 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
   set_tests_properties(powdem_compact_convergence_quick PROPERTIES LABELS "example;validation" TIMEOUT 900)
 endif()
 
+# The onset study (quasi-static compaction through jamming, converged in its approach rate) and the
+# closed-die study of docs/validation.md (label validation). onset.py --quick is the suite's
+# 400-particle convergence case: the frictional onset at 30 and 10 1/s must agree; closed_die.py
+# --quick checks at 150 particles that the non-proportional ratio is above the proportional one.
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  add_test(NAME powdem_compact_onset_quick
+           COMMAND "${_compact_python}" "${CMAKE_CURRENT_SOURCE_DIR}/onset.py" --quick --jobs 2 --exe "${_exe}"
+                   --out "${_scratch}/onset_quick")
+  set_tests_properties(powdem_compact_onset_quick PROPERTIES LABELS "example;validation" TIMEOUT 900 PROCESSORS 2)
+  add_test(NAME powdem_compact_closed_die_quick
+           COMMAND "${_compact_python}" "${CMAKE_CURRENT_SOURCE_DIR}/closed_die.py" --quick --jobs 2 --exe "${_exe}"
+                   --out "${_scratch}/closed_die_quick")
+  set_tests_properties(powdem_compact_closed_die_quick PROPERTIES LABELS "example;validation" TIMEOUT 900 PROCESSORS 2)
+endif()
+
 # The speed-accuracy study of benchmarks/speed_accuracy (issue 5) at tiny sizes (label validation):
 # its GNU parallel path, the CSV and PNGs, the reference's zero error against itself, the error
 # growing with the strain rate and a quasi-static cell in the stability map. Registered here

@@ -17,7 +17,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-SMALL = ["--particles", "150", "--relative-density", "0.75", "--seed", "3", "--quiet"]
+# The constant-rate protocol with its gas phase (the defaults before issue 15): 10x faster than the quasi-static
+# default; the quasi-static protocol is checked by onset.py --quick (label validation).
+FAST_PROTOCOL = "--compaction-control constant --gas-rate-factor 10"
+SMALL = ["--particles", "150", "--relative-density", "0.75", "--seed", "3", "--quiet", "--compaction-control", "constant", "--gas-rate-factor", "10"]
 HISTORY_COLUMNS = ["step", "relative_density", "mean_pressure", "coordination", "elastic_contact_fraction",
                    "snapped_contacts", "strain_xx", "strain_yy", "strain_zz", "stress_xx", "stress_yy", "stress_zz",
                    "kinetic_energy_ratio"]
@@ -110,7 +113,7 @@ def case_isostatic(a):
     out = a.dir / "run"
     run(a.exe, out, "--vtk-every", "10000")
     check_vtk(out)
-    j = check_files(out, ["pressure_density.png"])
+    j = check_files(out, ["pressure_density.png", "onset.png"])
     check("ElasticPlasticAdhesive<paper>" in j["law"] and "CoulombFriction" in j["law"], "the full law was assembled")
     check_unloading_physics(j)
     # Adhesive necks give the compact a tensile strength: pf > 0, far below p0 (pf/p0 ~ 1e-5 - 1e-4).
@@ -271,7 +274,7 @@ def case_sweep(a):
         sys.exit("FAIL  GNU parallel is not installed (scripts/test installs Debian's `parallel`)")
     out = a.dir / "sweep"
     r = subprocess.run([sys.executable, a.sweep, "run", "--exe", a.exe, "--out", str(out), "--set", "quick", "--particles", "150",
-                        "--jobs", "2"], capture_output=True, text=True)
+                        "--jobs", "2", "--extra", FAST_PROTOCOL], capture_output=True, text=True)
     print(r.stdout[-2000:], r.stderr[-2000:])
     check(r.returncode == 0, "the quick sweep runs through GNU parallel")
     with open(out / "sweep.csv", newline="") as f:
@@ -286,7 +289,7 @@ def case_sweep(a):
     # The real tool's summaries count as done (every key the sweep reads, as it reads them): a second
     # run plans no job and collects the same table.
     r = subprocess.run([sys.executable, a.sweep, "run", "--exe", a.exe, "--out", str(out), "--set", "quick", "--particles", "150",
-                        "--jobs", "2"], capture_output=True, text=True)
+                        "--jobs", "2", "--extra", FAST_PROTOCOL], capture_output=True, text=True)
     check(r.returncode == 0 and (out / "jobs" / "compact.txt").read_text() == "" and (out / "jobs" / "unload.txt").read_text() == "",
           f"a second run of the finished sweep plans no job ({r.stderr.strip()[-300:]})")
     with open(out / "sweep.csv", newline="") as f:

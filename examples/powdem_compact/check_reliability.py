@@ -20,7 +20,9 @@ import sys
 import time
 from pathlib import Path
 
-TINY = ["--particles", "60", "--relative-density", "0.72", "--seed", "3", "--quiet", "--no-plot"]
+# The constant-rate protocol with its gas phase (the defaults before issue 15): these checks are about input and
+# folders, and it is 10x faster than the quasi-static default.
+TINY = ["--particles", "60", "--relative-density", "0.72", "--seed", "3", "--quiet", "--no-plot", "--compaction-control", "constant", "--gas-rate-factor", "10"]
 failures = []
 
 

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -24,9 +25,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "powdem/analysis/compaction_onset.hpp"
 #include "powdem/analysis/hencky_strain.hpp"
 #include "powdem/analysis/observation.hpp"
 #include "powdem/analysis/springback.hpp"
+#include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/control/compaction_protocol.hpp"
 #include "powdem/control/run.hpp"
 #include "powdem/integrate/damping.hpp"
@@ -55,12 +58,24 @@ struct StageReport {  // one line of the summary's "stages"; rates are L_max wit
 
 struct Clocks { double before = 0, stage = 0; };  // wall time of earlier runs (resume) and of the stage so far
 
+// The pressure that marks jamming: 1e-4 of the soft-soft contact pressure p0 = 3 Sigma (120 kPa for the Fig. 3
+// material, where the mean contact force is ~1e-3 of the yield force), or 1e-6 E of elastic soft particles.
+// The pressure rises by decades over a few thousandths of D at jamming, so the D is insensitive to the choice.
+inline double jamming_pressure(const Scene& s) {
+    return s.soft_is_elastic() ? 1e-6 * s.youngs_modulus : 1e-4 * 3 * s.yield_stress;
+}
+
 inline powdem::CompactionProtocolParameters protocol_parameters(const Scene& s) {
     using namespace powdem;
     return {.path = s.closed_die() ? CompactionPath::closed_die : CompactionPath::isostatic,
             .die_unloading = s.unloading == "proportional" ? DieUnloading::proportional : DieUnloading::non_proportional,
-            .strain_rate = s.strain_rate, .initial_density = s.initial_density, .gas_density = s.gas_density,
+            .strain_rate = s.strain_rate,
+            .compaction_control = s.compaction_control == "inertial" ? CompactionControl::inertial_number : CompactionControl::constant_rate,
+            .inertial_number = s.inertial_number, .approach_rate = s.approach_rate, .initial_density = s.initial_density, .gas_density = s.gas_density,
             .gas_rate_factor = s.gas_rate_factor, .relative_density = s.relative_density, .final_rate_factor = s.final_rate_factor,
+            .eq23_slow_fraction = s.eq23_axial_fraction,
+            .eq23_second_phase = s.eq23_second_phase == "capped" ? AxialSecondPhase::capped : AxialSecondPhase::slow,
+            .jamming_pressure = jamming_pressure(s),
             .max_steps = s.max_steps, .observe_every = s.observe_every,
             .tension = {.volume_strain_cap = s.work_of_adhesion > 0 ? 0.03 : 0.003}};  // without adhesion there may be no minimum
 }

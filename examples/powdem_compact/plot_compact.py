@@ -4,7 +4,8 @@
     plot_compact.py OUT_DIR
 
 pressure_density.png: mean pressure against relative density through loading, unloading and tension
-(the paper's Fig. 4). Closed die also stress_strain.png: sigma_33 and sigma_11 against the axial
+(the paper's Fig. 4). onset.png: the compaction near jamming, the mean pressure (log), Z and the
+never-yielded contact fraction against D, with the jamming and first-plastic densities. Closed die also stress_strain.png: sigma_33 and sigma_11 against the axial
 strain through loading and unloading (Fig. 9). Exit code 3: matplotlib is not installed.
 """
 import csv
@@ -77,6 +78,32 @@ def main():
     inset.set_title("near zero pressure: springback and pf")
     fig.tight_layout()
     save_atomically(fig, out / "pressure_density.png", dpi=110)
+
+    comp = [r for r in rows if r["stage"] in ("gas", "compaction")]
+    if comp:
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
+        loaded = [r for r in comp if r["mean_pressure"] > 0]
+        top.semilogy([r["relative_density"] for r in loaded], [r["mean_pressure"] for r in loaded], color="C0")
+        top.set_ylabel("mean pressure P (Pa)")
+        bottom.plot([r["relative_density"] for r in comp], [r["elastic_contact_fraction"] for r in comp], color="C1",
+                    label="never-yielded contact fraction")
+        z = bottom.twinx()
+        z.plot([r["relative_density"] for r in comp], [r["coordination"] for r in comp], color="C2", label="Z")
+        z.set_ylabel("coordination Z")
+        for key, style, text in (("jamming_density", "--", "jamming"), ("first_plastic_density", ":", "first plastic")):
+            if summary.get(key):
+                for a in (top, bottom):
+                    a.axvline(summary[key], color="k", ls=style, lw=0.8)
+                top.text(summary[key], top.get_ylim()[1], f" {text} {summary[key]:.3f}", fontsize=7, va="top", rotation=90)
+        bottom.axvline(0.637, color="0.5", lw=0.8)
+        bottom.set_xlabel("relative density D (grey: D_i = 0.637 of Eq. 16)")
+        bottom.set_ylabel("never-yielded fraction")
+        lo = (summary.get("jamming_density") or 0.6) - 0.04
+        bottom.set_xlim(lo, min(summary["relative_density_initial"], lo + 0.16))
+        top.set_title("compaction through jamming")
+        fig.tight_layout()
+        save_atomically(fig, out / "onset.png", dpi=110)
+        plt.close(fig)
 
     if summary["experiment"] == "closed-die":
         fig, ax = plt.subplots(figsize=(6, 4.2))

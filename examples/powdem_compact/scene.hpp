@@ -46,9 +46,23 @@ struct Scene {
     double friction = 0.1;
     // ---- loading and numerics ----------------------------------------------------------------
     double strain_rate = 300;                   // |L| of the slow compaction, unloading (1/s)
-    double gas_rate_factor = 10;                // the contact-free gas phase runs this much faster
+    // The compaction's rate: inertial (default) keeps the inertial number at or below inertial_number,
+    // between approach_rate (a gas and near jamming) and strain_rate (far above jamming): the onset
+    // of jamming and yield converged in the rate (docs/validation.md, the onset study); constant runs
+    // at strain_rate throughout (the protocol before issue 15, faster, used by the tool's tests).
+    std::string compaction_control = "inertial";  // inertial | constant
+    double inertial_number = 1e-3;
+    double approach_rate = 30;                  // 1/s
+    // A gas phase at gas_rate_factor x strain_rate up to gas_density (1: none). At 10 x 300 1/s the
+    // impacts heat the gas until contacts yield at D = 0.42 (issue 15), so the default has none.
+    double gas_rate_factor = 1;
     double gas_density = 0.55;                  // ... up to this relative density
     double final_rate_factor = 0.01;            // the unloading tapers to this x strain_rate near P = 0
+    double eq23_axial_fraction = 0.05;          // Eq. 23: x3's rate in the second phase over e0 ("very slowly")
+    // Eq. 23 once x1, x2 unload: capped (default) moves x3 at e0 whenever |s33| is back above 0.7 min(|s11|, |s22|),
+    // so the pressing direction stays the less loaded one, as the path intends; slow holds x3 at
+    // eq23_axial_fraction e0 throughout, and s33 climbs back to twice s11 (docs/validation.md, closed die).
+    std::string eq23_second_phase = "capped";   // capped | slow
     double mass_scaling = 1;
     double damping = 0.3;                       // Cundall local damping
     double time_step_safety = 0.2;              // dt / critical step
@@ -123,10 +137,23 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
         .real("friction", s.friction, RealRange::closed(0, 10), "Coulomb coefficient mu of every contact (0: no tangential force)")
         .real("strain-rate", s.strain_rate, RealRange::closed(1e-6, 1e9),
               "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales with rate x sqrt(mass scaling)")
-        .real("gas-rate-factor", s.gas_rate_factor, RealRange::closed(1, 1000), "the gas phase below --gas-density runs this much faster (1: off)")
+        .choice("compaction-control", s.compaction_control, {"inertial", "constant"},
+                "inertial: the compaction runs at the rate that keeps the inertial number at --inertial-number, between --approach-rate "
+                "(a gas, jamming) and --strain-rate | constant: at --strain-rate throughout")
+        .real("inertial-number", s.inertial_number, {0, 1, powdem::Bound::open, powdem::Bound::closed},
+              "--compaction-control inertial: the target inertial number of the compaction")
+        .real("approach-rate", s.approach_rate, RealRange::closed(1e-6, 1e9),
+              "--compaction-control inertial: the slowest compaction rate (a gas and near jamming, where the target cannot be met), 1/s")
+        .real("gas-rate-factor", s.gas_rate_factor, RealRange::closed(1, 1000),
+              "a gas phase below --gas-density at this x --strain-rate (1: none)")
         .real("gas-density", s.gas_density, RealRange::closed(0.36, 0.62), "relative density where the slow compaction starts")
         .real("final-rate-factor", s.final_rate_factor, RealRange::closed(1e-4, 1),
               "below P = 0.1 P0 the unloading slows in proportion to P down to this x --strain-rate, the rate of the tension (1: no slow-down)")
+        .real("eq23-axial-fraction", s.eq23_axial_fraction, RealRange::closed(0, 1),
+              "closed die, non-proportional: x3's rate over --strain-rate once x1 and x2 unload (Eq. 23's 'very slowly')")
+        .choice("eq23-second-phase", s.eq23_second_phase, {"capped", "slow"},
+                "closed die, non-proportional, once x1 and x2 unload: capped (x3 at the full rate whenever |s33| is back above "
+                "0.7 min(|s11|, |s22|), else at --eq23-axial-fraction) | slow (x3 always at --eq23-axial-fraction)")
         .real("mass-scaling", s.mass_scaling, RealRange::closed(1, 1e12), "factor on every mass: dt grows as its square root")
         .real("damping", s.damping, RealRange::closed(0, 0.99), "Cundall local damping coefficient")
         .real("time-step-safety", s.time_step_safety, RealRange::closed(0.001, 1), "time step over the critical step (Gershgorin bound)")
@@ -163,6 +190,10 @@ inline void validate_scene(const Scene& s) {
     };
     if (s.gas_rate_factor != 1) above("gas-density", s.gas_density, "initial-density", s.initial_density);
     above("relative-density", s.relative_density, "gas-density", s.gas_density);
+    if (s.compaction_control == "inertial" && s.approach_rate > s.strain_rate) {
+        fail("--approach-rate = " + powdem::format_readable(s.approach_rate) + " must not be above --strain-rate = " +
+             powdem::format_readable(s.strain_rate) + " (the cap of the inertial control)");
+    }
     if (s.stop_after > 0 && s.checkpoint_every == 0) fail("--stop-after needs --checkpoint-every > 0");
     if (s.resume && !s.from_compacted.empty()) fail("--resume and --from-compacted exclude each other");
     if (s.resume && s.force) fail("--resume continues the run in --out and --force replaces it: pass one");
@@ -198,6 +229,7 @@ inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
             {"hard_fraction", s.hard_fraction},   {"hard_youngs_modulus", s.hard_modulus()},
             {"friction", s.friction},             {"strain_rate", s.strain_rate},
             {"gas_rate_factor", s.gas_rate_factor}, {"gas_density", s.gas_density},
+            {"compaction_control", s.compaction_control}, {"inertial_number", s.inertial_number}, {"approach_rate", s.approach_rate},
             {"mass_scaling", s.mass_scaling},     {"damping", s.damping},
             {"time_step_safety", s.time_step_safety}, {"skin", s.skin}, {"max_overlap_ratio", s.max_overlap_ratio},
             {"observe_every", s.observe_every},   {"adhesion_model", s.adhesion_model}, {"precision", s.precision},
@@ -213,6 +245,8 @@ inline nlohmann::ordered_json physics_inputs(const Scene& s) {
     j["unloading"] = s.unloading;
     j["work_of_adhesion"] = s.work_of_adhesion;
     j["final_rate_factor"] = s.final_rate_factor;
+    j["eq23_axial_fraction"] = s.eq23_axial_fraction;
+    j["eq23_second_phase"] = s.eq23_second_phase;
     j["max_steps"] = s.max_steps;
     j["checkpoint_every"] = s.checkpoint_every;  // a checkpoint rebuilds the neighbour list: part of the trajectory
     return j;

@@ -24,6 +24,28 @@ void Experiment<Model>::finish() {
     const double pf = tension.failure_pressure();
     const auto e = powdem::hencky_strain(powdem::from_row_major(un.cell), powdem::from_row_major(d0.cell));
     const double axial = e[2], transverse = (e[0] + e[1]) / 2;
+    // Eq. 18 and 21 with the measured jamming density as D_i (docs/theory.md section 7 takes 0.637).
+    const double di = st.marks.jamming_density;
+    const double e0u_di = plastic && di > 0 && di < d0.relative_density
+                              ? powdem::cohesionless_springback(p0, effective_modulus, s_.radius, d0.relative_density,
+                                                                            powdem::PlasticSimilarity<double>::default_similarity_constant, di)
+                              : NAN;
+    const double eu21_di = std::isfinite(e0u_di) ? powdem::adhesive_springback(e0u_di, cbar).value_or(NAN) : NAN;
+    ordered_json never_yielded = ordered_json::object();  // the compaction's elastic contact fraction at these D
+    for (std::size_t k = 0; k < protocol_.stages().size(); ++k) {
+        if (protocol_.phase(k) != powdem::ProtocolPhase::compaction) continue;
+        for (const double d : {0.60, 0.65, 0.70, 0.75}) {
+            const auto f = powdem::elastic_fraction_at_density(rows_, std::uint32_t(k + 1), d);
+            char key[8];
+            std::snprintf(key, sizeof key, "%.2f", d);
+            never_yielded[key] = f ? ordered_json(*f) : ordered_json(nullptr);
+        }
+    }
+    // The impacts of the compaction against the pair's yield speed: relative speeds ~ rate x d.
+    const auto pair_d = powdem::make_pair_properties(s_.soft_material(), s_.radius, s_.radius);
+    const double mass = s_.mass_scaling * s_.mass_density * 4.0 / 3.0 * std::numbers::pi * std::pow(s_.radius, 3);
+    const double yield_speed = powdem::PlasticSimilarity<double>{}.yield_impact_speed(pair_d, mass / 2);
+    const double approach = s_.compaction_control == "inertial" ? s_.approach_rate : s_.strain_rate * s_.gas_rate_factor;
     std::uint64_t steps = 0;
     for (const auto& r : reports_) steps += r.steps;
     auto number = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
@@ -40,6 +62,10 @@ void Experiment<Model>::finish() {
                       {"pf_over_compaction_pressure", only(isostatic, pf / d0.mean_pressure)},
                       {"first_plastic_density", only(st.marks.first_plastic_density >= 0, st.marks.first_plastic_density)},
                       {"half_plastic_density", only(st.marks.half_plastic_density >= 0, st.marks.half_plastic_density)},
+                      {"jamming_density", only(di > 0, di)}, {"jamming_coordination", only(di > 0, st.marks.jamming_coordination)},
+                      {"jamming_pressure", protocol_.parameters().jamming_pressure}, {"yield_impact_speed", number(yield_speed)},
+                      {"approach_speed_over_yield_speed", number(approach * 2 * s_.radius / yield_speed)}, {"never_yielded_fraction", never_yielded},
+                      {"springback_eq18_at_jamming_density", number(e0u_di)}, {"springback_eq21_at_jamming_density", number(eu21_di)},
                       {"compaction_pressure", d0.mean_pressure}, {"contact_pressure_p0", number(p0)},
                       {"effective_modulus", effective_modulus}, {"hard_fraction", s_.hard_fraction},
                       {"hard_volume_fraction_phi2", s_.hard_fraction * d0.relative_density}};

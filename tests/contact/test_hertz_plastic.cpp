@@ -222,3 +222,34 @@ TEMPLATE_TEST_CASE("Loading switches from Hertz to plastic at h_y, where the for
         }
     }
 }
+
+TEST_CASE("yield_impact_speed: a head-on Hertz impact at that speed reaches exactly h_y", "[contact]") {
+    // Proves: integrating m_pq h'' = -N_H(h) from h = 0 at the speed v_y (velocity Verlet, 2e5 steps
+    // over the loading half of the impact) gives a maximum overlap of h_y to 1e-6 relative (the
+    // scheme's O(dt^2) error at this step is ~1e-9; the peak is found to within one step, whose
+    // overlap change there is ~1e-10 relative); 0.9 v_y stays below h_y. The Fig. 3 pair: 3.67 m/s.
+    const auto pair = fig3_pair<double>();
+    const PlasticSimilarity<double> law;
+    const double mass = 7800 * 4.0 / 3.0 * std::numbers::pi * std::pow(150e-6, 3);
+    const double reduced = mass / 2;
+    const double vy = law.yield_impact_speed(pair, reduced);
+    const double hy = law.yield_indentation(pair);
+    auto peak = [&](double v) {
+        // The loading half lasts ~1.47 h_max / v (Hertz); 2e5 steps over 2 h_y / v.
+        const double dt = 2 * hy / v / 2e5;
+        double h = 0, u = v, a = 0, top = 0;
+        while (u > 0) {
+            h += u * dt + 0.5 * a * dt * dt;
+            const double a_new = -Hertz<double>::force(h, pair) / reduced;
+            u += 0.5 * (a + a_new) * dt;
+            a = a_new;
+            top = std::max(top, h);
+        }
+        return top;
+    };
+    INFO("v_y = " << vy << " m/s, h_y = " << hy << " m");
+    CHECK(vy == Approx(3.67).epsilon(0.01));  // the figure docs/theory.md quotes (3 digits)
+    CHECK(rel_diff(peak(vy), hy) < 1e-6);
+    CHECK(peak(0.9 * vy) < hy);
+    REQUIRE_THROWS(law.yield_impact_speed(pair, 0.0));
+}

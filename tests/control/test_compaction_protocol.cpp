@@ -33,6 +33,7 @@ CompactionProtocolParameters small_run() {
     p.relative_density = 0.68;
     p.settle_steps = 100;
     p.observe_every = 50;
+    p.jamming_pressure = 1e5;
     return p;
 }
 
@@ -94,6 +95,19 @@ TEST_CASE("CompactionProtocol: stages, the adhesion switch at D0, and a resume f
     REQUIRE(end.at_d0.relative_density >= 0.68);
     REQUIRE(end.unloaded.relative_density < end.at_d0.relative_density);  // springback
     REQUIRE(whole.tension().reason() != TensileStop::running);
+
+    // The jamming mark is the D and Z of the first compaction-side row (gas or compaction) at or
+    // above the jamming pressure, read here from the rows themselves.
+    const Observation* jammed = nullptr;
+    for (const auto& r : rows) {
+        if (r.stage <= 1 && r.mean_pressure >= 1e5) {
+            jammed = &r;
+            break;
+        }
+    }
+    REQUIRE(jammed != nullptr);
+    CHECK(end.marks.jamming_density == jammed->relative_density);
+    CHECK(end.marks.jamming_coordination == jammed->coordination);
 
     // The interrupted run: stopped at the checkpoint, rebuilt from the state with the wet table
     // and a fresh protocol restored from the plain data, continued from the position.

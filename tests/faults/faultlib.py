@@ -9,7 +9,9 @@ from pathlib import Path
 
 # A run that finishes in about half a second (60 particles to D0 = 0.70, the whole protocol:
 # gas, compaction, unloading, settling, tension), so that a test can run it a dozen times.
-SMALL_RUN = ["--particles", "60", "--relative-density", "0.7", "--seed", "3", "--quiet", "--no-plot"]
+# The constant-rate protocol with its gas phase (the defaults before issue 15): 10x faster than the
+# quasi-static default, and these tests are about files, not physics.
+SMALL_RUN = ["--particles", "60", "--relative-density", "0.7", "--seed", "3", "--quiet", "--no-plot", "--compaction-control", "constant", "--gas-rate-factor", "10"]
 
 # The keys of summary.json that measure the machine, not the run: they differ between two runs of
 # the same scene and are the only ones left out when two summaries are compared.

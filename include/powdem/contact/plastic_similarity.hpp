@@ -40,6 +40,17 @@ public:
         return pair.effective_radius * s * s;
     }
 
+    /// The head-on impact speed that brings a Hertz contact to h_y: the kinetic energy m_pq v^2 / 2
+    /// of the relative motion equals Hertz's (8/15) E_pq sqrt(r_pq) h_y^(5/2). Slower impacts stay
+    /// elastic (docs/theory.md section 8, quasi-static compaction); +inf for a hard-hard pair.
+    /// \param reduced_mass m_pq = m_p m_q / (m_p + m_q), kg (> 0)
+    [[nodiscard]] T yield_impact_speed(const PairProperties<T>& pair, T reduced_mass) const {
+        require_positive("reduced_mass", reduced_mass);
+        const T hy = yield_indentation(pair);
+        if (!std::isfinite(hy)) return std::numeric_limits<T>::infinity();
+        return std::sqrt(T(16) * pair.effective_modulus * std::sqrt(pair.effective_radius) * hy * hy * std::sqrt(hy) / (T(15) * reduced_mass));
+    }
+
     /// Eq. 4-5: N_p = 3 pi Sigma a^2 with pi a^2 = 2 pi c2 r h, i.e. N_p = 6 pi c2 Sigma r h.
     [[nodiscard]] T plastic_force(T h, const PairProperties<T>& pair) const noexcept {
         return T(6) * pi * c2_ * pair.yield_stress * pair.effective_radius * h;

@@ -25,6 +25,7 @@
 #include "powdem/analysis/quasi_static_extrema.hpp"
 #include "powdem/analysis/springback.hpp"
 #include "powdem/contact/species_table.hpp"
+#include "powdem/control/inertial_number_rate.hpp"
 #include "powdem/control/settle_hold.hpp"
 #include "powdem/control/stage.hpp"
 #include "powdem/control/stop_criteria.hpp"
@@ -41,17 +42,26 @@ enum class CompactionPath { isostatic, closed_die };
 enum class DieUnloading { proportional, non_proportional };
 /// The kind of each stage of the protocol.
 enum class ProtocolPhase { gas, compaction, unloading, settle, tension };
+/// How the compaction above the gas phase sets its rate: one constant rate, or the inertial
+/// number (InertialNumberRate: approach_rate through jamming, up to strain_rate far above it).
+enum class CompactionControl { constant_rate, inertial_number };
 
 /// The protocol's inputs (defaults: the issue's, docs/validation.md).
 struct CompactionProtocolParameters {
     CompactionPath path = CompactionPath::isostatic;
     DieUnloading die_unloading = DieUnloading::proportional;
-    double strain_rate = 300;        ///< |L_ii| of compaction, unloading and tension, 1/s
+    double strain_rate = 300;        ///< |L_ii| of compaction (inertial_number: its cap), unloading and tension, 1/s
+    CompactionControl compaction_control = CompactionControl::constant_rate;
+    double inertial_number = 1e-3;   ///< inertial_number control: the target I* of the compaction
+    double approach_rate = 30;       ///< inertial_number control: the slowest rate (where I* cannot be met), 1/s
     double initial_density = 0.35;   ///< of the packing: a gas phase runs only if gas_density is above it
     double gas_density = 0.55;       ///< the fast, contact-free phase ends here
     double gas_rate_factor = 10;     ///< how much faster the gas phase runs (1: no gas phase)
     double relative_density = 0.80;  ///< D0
     double final_rate_factor = 0.01; ///< the taper's slowest rate over strain_rate (also the tension's)
+    double eq23_slow_fraction = 0.05;  ///< Eq. 23: x3's rate in the second phase over e0 ("very slowly")
+    AxialSecondPhase eq23_second_phase = AxialSecondPhase::slow;
+    double jamming_pressure = 0;     ///< Pa: CompactionMarks::jamming_density is the D where P first reaches it (0: not recorded)
     std::uint64_t settle_steps = 1000;
     std::uint64_t max_steps = 50'000'000;  ///< per stage; reaching it is an error
     std::uint64_t observe_every = 0;       ///< 0: 500 (gas), 200 (compaction), 20 after
@@ -62,6 +72,8 @@ struct CompactionProtocolParameters {
 
 /// Marks of the compaction and the quasi-static extrema per phase (from the observations).
 struct CompactionMarks {
+    double jamming_density = -1;        ///< D of the first observation with P >= jamming_pressure
+    double jamming_coordination = -1;   ///< Z there
     double first_plastic_density = -1;  ///< D of the first observation with a plastic contact
     double half_plastic_density = -1;   ///< D where half the contacts are plastic
     QuasiStaticExtrema compaction_above_rcp;   ///< compaction rows above random close packing
@@ -91,7 +103,7 @@ public:
     explicit CompactionProtocol(const CompactionProtocolParameters& p, std::optional<SpeciesTable<T>> unloading_species = {})
         : p_(p), species_(std::move(unloading_species)), iso_(IsostaticRate<T>{}, p.strain_rate, 1, p.final_rate_factor),
           eq22_(ProportionalUnloading<T>(T(p.strain_rate)), p.strain_rate, 1, p.final_rate_factor),
-          eq23_(NonProportionalUnloading<T>(T(p.strain_rate)), p.strain_rate, 1, p.final_rate_factor),
+          eq23_(NonProportionalUnloading<T>(T(p.strain_rate), T(p.eq23_slow_fraction), p.eq23_second_phase), p.strain_rate, 1, p.final_rate_factor),
           pull_(IsostaticRate<T>{}, p.strain_rate, 1, p.final_rate_factor, -1), tension_(p.tension) {
         (void)require_in_range("relative_density", p.relative_density, p.gas_density, Bound::open, 1.0, Bound::open);
         (void)require_in_range("gas_rate_factor", p.gas_rate_factor, 1.0, Bound::closed, 1e6, Bound::closed);
@@ -102,7 +114,18 @@ public:
         if (p.gas_rate_factor != 1 && p.gas_density > p.initial_density) {
             add(ProtocolPhase::gas, "gas", load(-p.strain_rate * p.gas_rate_factor), ReachRelativeDensity<double>(p.gas_density));
         }
-        add(ProtocolPhase::compaction, "compaction", load(-p.strain_rate), ReachRelativeDensity<double>(p.relative_density));
+        if (p.compaction_control == CompactionControl::inertial_number) {
+            (void)require_in_range("approach_rate", p.approach_rate, 0.0, Bound::open, p.strain_rate, Bound::closed);
+            if (die) {
+                add(ProtocolPhase::compaction, "compaction", InertialNumberRate(ClosedDieRate<T>{}, p.inertial_number, p.approach_rate, p.strain_rate),
+                    ReachRelativeDensity<double>(p.relative_density));
+            } else {
+                add(ProtocolPhase::compaction, "compaction", InertialNumberRate(IsostaticRate<T>{}, p.inertial_number, p.approach_rate, p.strain_rate),
+                    ReachRelativeDensity<double>(p.relative_density));
+            }
+        } else {
+            add(ProtocolPhase::compaction, "compaction", load(-p.strain_rate), ReachRelativeDensity<double>(p.relative_density));
+        }
         Stage<Sim>& unload = add(ProtocolPhase::unloading, "unloading", [this, die](const Sim& sim) -> Matrix3<T> {
             if (!die) return iso_(sim);
             return p_.die_unloading == DieUnloading::proportional ? eq22_(sim) : eq23_(sim);  // Eq. 22 / Eq. 23
@@ -146,6 +169,10 @@ public:
         const ProtocolPhase ph = phase(k);
         if (ph == ProtocolPhase::gas || ph == ProtocolPhase::compaction) {
             if (r.contacts > r.elastic_contacts && m.first_plastic_density < 0) m.first_plastic_density = r.relative_density;
+            if (p_.jamming_pressure > 0 && r.mean_pressure >= p_.jamming_pressure && m.jamming_density < 0) {
+                m.jamming_density = r.relative_density;
+                m.jamming_coordination = r.coordination;
+            }
         }
         if (ph == ProtocolPhase::compaction) {
             if (r.contacts > 0 && r.elastic_contact_fraction < 0.5 && m.half_plastic_density < 0) m.half_plastic_density = r.relative_density;

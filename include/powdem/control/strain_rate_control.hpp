@@ -46,6 +46,19 @@ struct IsostaticRate {
     Matrix3<T> operator()(const Sim&) const noexcept { return rate * Matrix3<T>::Identity(); }
 };
 
+/// L = diag(0, 0, rate) with the rate a member (InertialNumberRate sets it each step); the same L
+/// as closed_die(rate).
+template <Real T>
+struct ClosedDieRate {
+    T rate{};
+    template <class Sim>
+    Matrix3<T> operator()(const Sim&) const noexcept {
+        Matrix3<T> l = Matrix3<T>::Zero();
+        l(2, 2) = rate;
+        return l;
+    }
+};
+
 // Eq. 22, proportional unloading: each direction expands at e0 |s_ii / max_j |s_jj||, so the
 // most loaded direction unloads at e0 and the others in proportion to their stress.
 template <Real T>
@@ -71,31 +84,39 @@ struct NonProportionalUnloadingState {
     std::uint8_t axial_phase = 1;  ///< 1 while x3 unloads alone (a byte: see require_flag)
 };
 
+/// What x3 does in the second phase of Eq. 23, which the paper states only as "strained very
+/// slowly" (docs/theory.md section 8.2).
+enum class AxialSecondPhase {
+    slow,    ///< always slow_fraction e0 (default)
+    capped,  ///< e0 whenever |s33| is back above switch_ratio min(|s11|, |s22|), else slow_fraction e0:
+             ///< the axial stress never again exceeds that share of the transverse ones
+};
+
 template <Real T>
 struct NonProportionalUnloading {
     using state_type = NonProportionalUnloadingState;
     T rate;
     T slow_fraction;
     T switch_ratio = T(0.7);
+    AxialSecondPhase second_phase = AxialSecondPhase::slow;
     bool axial_phase = true;
 
-    explicit NonProportionalUnloading(T e0, T slow = T(0.05))
+    explicit NonProportionalUnloading(T e0, T slow = T(0.05), AxialSecondPhase second = AxialSecondPhase::slow)
         : rate(require_positive("strain_rate", e0)),
-          slow_fraction(require_in_range("slow_fraction", slow, T(0), Bound::closed, T(1), Bound::closed)) {}
+          slow_fraction(require_in_range("slow_fraction", slow, T(0), Bound::closed, T(1), Bound::closed)), second_phase(second) {}
 
     template <class Sim>
     Matrix3<T> operator()(const Sim& sim) {
         const Matrix3<T> s = sim.stress();
-        if (axial_phase && std::abs(s(2, 2)) < switch_ratio * std::min(std::abs(s(0, 0)), std::abs(s(1, 1)))) {
-            axial_phase = false;
-        }
+        const bool axial_below = std::abs(s(2, 2)) < switch_ratio * std::min(std::abs(s(0, 0)), std::abs(s(1, 1)));
+        if (axial_phase && axial_below) axial_phase = false;
         Matrix3<T> l = Matrix3<T>::Zero();
         if (axial_phase) {
             l(2, 2) = rate;
         } else {
             l(0, 0) = rate;
             l(1, 1) = rate;
-            l(2, 2) = slow_fraction * rate;
+            l(2, 2) = second_phase == AxialSecondPhase::capped && !axial_below ? rate : slow_fraction * rate;
         }
         return l;
     }
