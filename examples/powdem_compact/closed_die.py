@@ -12,14 +12,11 @@ closed_die_ratio.png. Exits non-zero unless, in every group, the capped non-prop
 above the proportional one (the paper's finding, which the study claims powdem now reproduces).
 --quick: one group at 150 particles (a smoke test of the script).
 """
-import argparse
 import csv
 import json
-import shlex
-import shutil
-import subprocess
 import sys
-from pathlib import Path
+
+import study_jobs
 
 UNLOADINGS = {  # label: options
     "proportional": ["--unloading", "proportional"],
@@ -53,37 +50,37 @@ def groups(quick):
     return out
 
 
-def parallel(jobs, lines, path):
-    path.write_text("".join(line + "\n" for line in lines))
-    return subprocess.run(["parallel", "--will-cite", "--jobs", str(jobs), "--joblog", str(path) + ".log", "::::", str(path)]).returncode
+def stress_ratio_late(folder):
+    """s33 / ((s11 + s22) / 2) at the first unloading row below 0.1 P0: which direction is the more
+    loaded one when the unloading nears its end (Eq. 23's intent: the pressing direction less)."""
+    with open(folder / "history.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["stage"] == "unloading"]
+    if not rows:
+        return None
+    p0 = float(rows[0]["mean_pressure"])
+    for r in rows:
+        if float(r["mean_pressure"]) < 0.1 * p0:
+            t = 0.5 * (float(r["stress_xx"]) + float(r["stress_yy"]))
+            return float(r["stress_zz"]) / t if t else None
+    return None
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--exe", default="build/bin/powdem-compact")
-    p.add_argument("--out", default="closed_die")
-    p.add_argument("--jobs", type=int, default=2)
-    p.add_argument("--quick", action="store_true")
-    a = p.parse_args()
-    if shutil.which("parallel") is None:
-        sys.exit("closed_die.py: GNU parallel is not installed (Debian: apt-get install parallel)")
-    out = Path(a.out).resolve()
-    (out / "runs").mkdir(parents=True, exist_ok=True)
-    exe = str(Path(a.exe).resolve())
-    q = shlex.quote
+    a = study_jobs.arguments(__doc__, "closed_die")
+    out = a.out
     common = ["--experiment", "closed-die", "--quiet", "--no-plot", "--force"]  # --force: only runs without a summary are rerun
     plan = groups(a.quick)
     compact, unload = [], []
     for label, _, options, variants in plan:
         ckpt = out / "runs" / f"{label}.compacted"
         first = out / "runs" / f"{label}_{variants[0]}"
-        cmd = [exe, *common, *options, *UNLOADINGS[variants[0]], "--save-compacted", str(ckpt), "--out", str(first)]
-        compact.append(f"test -f {q(str(ckpt))} || " + " ".join(q(c) for c in cmd) + f" > {q(str(first))}.log 2>&1")
+        cmd = [a.exe, *common, *options, *UNLOADINGS[variants[0]], "--save-compacted", ckpt, "--out", first]
+        compact.append(study_jobs.job_line(cmd, f"{first}.log", ckpt))
         for v in variants[1:]:
             folder = out / "runs" / f"{label}_{v}"
-            cmd = [exe, *common, *options, *UNLOADINGS[v], "--from-compacted", str(ckpt), "--out", str(folder)]
-            unload.append(f"test -f {q(str(folder / 'summary.json'))} || " + " ".join(q(c) for c in cmd) + f" > {q(str(folder))}.log 2>&1")
-    failed = parallel(a.jobs, compact, out / "compact.txt") | parallel(a.jobs, unload, out / "unload.txt")
+            cmd = [a.exe, *common, *options, *UNLOADINGS[v], "--from-compacted", ckpt, "--out", folder]
+            unload.append(study_jobs.job_line(cmd, f"{folder}.log", folder / "summary.json"))
+    failed = study_jobs.run_parallel(compact, out / "compact.txt", a.jobs) | study_jobs.run_parallel(unload, out / "unload.txt", a.jobs)
     rows = []
     for label, study, options, variants in plan:
         for v in variants:
@@ -99,6 +96,7 @@ def main():
                          "cbar": j["cbar"], "axial": j["springback_axial"], "transverse": j["springback_transverse"],
                          "ratio": j["springback_axial_over_transverse"], "bulk": j["springback"],
                          "axial_over_transverse_stress_at_d0": j["stress_at_d0"][2] / (0.5 * (j["stress_at_d0"][0] + j["stress_at_d0"][1])),
+                         "axial_over_transverse_stress_below_0.1_p0": stress_ratio_late(s.parent),
                          "contact_loss": j["contact_loss"], "wall": j["performance"]["wall_time"]})
     if not rows:
         sys.exit("closed_die.py: no run finished")
@@ -106,11 +104,13 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    md = ["| study | N | D0 | seed | rate 1/s | unloading | w | c-bar | s33/s11 at D0 | axial | transverse | axial/transverse | bulk | Delta Z |",
-          "|" + "---|" * 14]
+    md = ["| study | N | D0 | seed | rate 1/s | unloading | w | c-bar | s33/s_t at D0 | s33/s_t below 0.1 P0 | axial | transverse | "
+          "axial/transverse | bulk | Delta Z |", "|" + "---|" * 15]
     for r in rows:
         md.append(f"| {r['study']} | {r['particles']} | {r['relative_density']:.2f} | {r['seed']} | {r['strain_rate']:g} | {r['unloading']} | "
-                  f"{r['work_of_adhesion']:g} | {r['cbar']:.3g} | {r['axial_over_transverse_stress_at_d0']:.3f} | {r['axial']:.5f} | "
+                  f"{r['work_of_adhesion']:g} | {r['cbar']:.3g} | {r['axial_over_transverse_stress_at_d0']:.3f} | "
+                  f"{'-' if r['axial_over_transverse_stress_below_0.1_p0'] is None else '%.3f' % r['axial_over_transverse_stress_below_0.1_p0']} | "
+                  f"{r['axial']:.5f} | "
                   f"{r['transverse']:.5f} | {r['ratio']:.3f} | {r['bulk']:.5f} | {r['contact_loss']:.2f} |")
     (out / "closed_die.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))

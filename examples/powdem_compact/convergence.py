@@ -8,14 +8,11 @@ Every run is one powdem-compact call, run through GNU parallel; a run whose summ
 rerun. Writes convergence.csv and convergence.md (the tables of docs/validation.md) into --out.
 --quick runs a reduced set at 150 particles (a smoke test of the script).
 """
-import argparse
 import csv
 import json
-import shlex
-import shutil
-import subprocess
 import sys
-from pathlib import Path
+
+import study_jobs
 
 KEYS = ["tensile_failure_pressure", "springback", "springback_eq18", "springback_over_eq18", "coordination_before_unloading", "contact_loss",
         "contact_radius_ratio_unloaded", "pf_over_p0", "cbar"]
@@ -45,34 +42,20 @@ def studies(quick):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--exe", default="build/bin/powdem-compact")
-    p.add_argument("--out", default="convergence")
-    p.add_argument("--jobs", type=int, default=2)
-    p.add_argument("--quick", action="store_true")
-    a = p.parse_args()
-    if shutil.which("parallel") is None:
-        sys.exit("convergence.py: GNU parallel is not installed (Debian: apt-get install parallel)")
-    out = Path(a.out).resolve()
-    (out / "runs").mkdir(parents=True, exist_ok=True)
-    exe = str(Path(a.exe).resolve())
-    runs = studies(a.quick)
+    a = study_jobs.arguments(__doc__, "convergence")
+    out, runs = a.out, studies(a.quick)
     # The same run may appear in two studies (the defaults): run each folder once.
     unique = {}
     for study, label, options in runs:
-        key = " ".join(options)
-        unique.setdefault(key, (label, options))
+        unique.setdefault(" ".join(options), (label, options))
     lines = []
     folder_of = {}
     for key, (label, options) in unique.items():
-        folder = out / "runs" / label
-        folder_of[key] = folder
-        cmd = [exe, *options, "--quiet", "--no-plot", "--force", "--out", str(folder)]  # --force: only runs without a summary are rerun
-        lines.append(f"test -f {shlex.quote(str(folder / 'summary.json'))} || " + " ".join(shlex.quote(c) for c in cmd) +
-                     f" > {shlex.quote(str(folder))}.log 2>&1")
-    (out / "jobs.txt").write_text("".join(line + "\n" for line in lines))
-    proc = subprocess.run(["parallel", "--will-cite", "--jobs", str(a.jobs), "--joblog", str(out / "jobs.log"), "::::",
-                        str(out / "jobs.txt")])
+        folder = folder_of[key] = out / "runs" / label
+        # --force: only runs without a summary are rerun
+        lines.append(study_jobs.job_line([a.exe, *options, "--quiet", "--no-plot", "--force", "--out", folder], f"{folder}.log",
+                                         folder / "summary.json"))
+    failed = study_jobs.run_parallel(lines, out / "jobs.txt", a.jobs)
     rows = []
     for study, label, options in runs:
         s = folder_of[" ".join(options)] / "summary.json"
@@ -107,7 +90,7 @@ def main():
                   f"{fmt(r['worst_unbalanced_force_ratio'], '{:.2g}')} | {r['wall_time']:.1f} |")
     (out / "convergence.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))
-    if proc.returncode != 0 or len(rows) != len(runs):
+    if failed or len(rows) != len(runs):
         sys.exit("convergence.py: some runs failed (see jobs.log)")
     # Every variant is a converged-enough run of the same compact: its springback is of Eq. 18's order
     # (docs/validation.md: within 10-25 %; a factor 2 means a broken run, not a slow one).

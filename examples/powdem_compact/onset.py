@@ -13,17 +13,14 @@ first-plastic densities within 0.005 (a tenth of the 0.05 between frictional and
 jamming, and above the 0.002 step of one history row near jamming). --quick runs the frictional
 pair 10 and 3 1/s only (the suite's case, label validation; 3 min of CPU).
 """
-import argparse
 import csv
 import json
-import shlex
-import shutil
-import subprocess
 import sys
-from pathlib import Path
+
+import study_jobs
 
 BASE = ["--particles", "400", "--seed", "2", "--relative-density", "0.72", "--quiet", "--no-plot"]
-QUASI_STATIC = ["--compaction-control", "inertial", "--gas-rate-factor", "1", "--gas-density", "0.50"]
+QUASI_STATIC = ["--compaction-control", "inertial", "--gas-rate-factor", "1"]  # the default protocol, spelled out
 TOLERANCE = 0.005  # see the docstring
 
 
@@ -95,27 +92,14 @@ def plot(out, rows, histories):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--exe", default="build/bin/powdem-compact")
-    p.add_argument("--out", default="onset")
-    p.add_argument("--jobs", type=int, default=2)
-    p.add_argument("--quick", action="store_true")
-    p.add_argument("--no-plot", action="store_true")
-    a = p.parse_args()
-    if shutil.which("parallel") is None:
-        sys.exit("onset.py: GNU parallel is not installed (Debian: apt-get install parallel)")
-    out = Path(a.out).resolve()
-    (out / "runs").mkdir(parents=True, exist_ok=True)
-    exe = str(Path(a.exe).resolve())
-    runs = studies(a.quick)
+    a = study_jobs.arguments(__doc__, "onset", extra=("--no-plot",))
+    out, runs = a.out, studies(a.quick)
     lines = []
     for _, _, label, options in runs:
         folder = out / "runs" / label
-        cmd = [exe, *BASE, *options, "--force", "--out", str(folder)]  # --force: only runs without a summary are rerun
-        lines.append(f"test -f {shlex.quote(str(folder / 'summary.json'))} || " + " ".join(shlex.quote(c) for c in cmd) +
-                     f" > {shlex.quote(str(folder))}.log 2>&1")
-    (out / "jobs.txt").write_text("".join(line + "\n" for line in lines))
-    proc = subprocess.run(["parallel", "--will-cite", "--jobs", str(a.jobs), "--joblog", str(out / "jobs.log"), "::::", str(out / "jobs.txt")])
+        # --force: only runs without a summary are rerun
+        lines.append(study_jobs.job_line([a.exe, *BASE, *options, "--force", "--out", folder], f"{folder}.log", folder / "summary.json"))
+    failed = study_jobs.run_parallel(lines, out / "jobs.txt", a.jobs)
     rows, histories = [], {}
     for mu, rate, label, _ in runs:
         folder = out / "runs" / label
@@ -156,7 +140,7 @@ def main():
     print("\n".join(md))
     if not a.no_plot:
         plot(out, rows, histories)
-    if proc.returncode != 0 or len(rows) != len(runs):
+    if failed or len(rows) != len(runs):
         sys.exit("onset.py: some runs failed (see jobs.log)")
     failures = []
     for mu in sorted({r["friction"] for r in rows}):

@@ -411,7 +411,8 @@ FIELDS = ["run", "experiment", "unloading", "material", "youngs_modulus", "yield
           "contact_radius_ratio_eq20", "tensile_failure_pressure", "pf_over_p0", "compaction_pressure",
           "first_plastic_density", "springback_axial", "springback_transverse", "springback_axial_over_transverse",
           "hard_volume_fraction_phi2", "contacts_outside_model_at_d0", "worst_inertial_number_unloading",
-          "worst_unbalanced_force_ratio_unloading", "wall_time"]
+          "worst_unbalanced_force_ratio_unloading", "wall_time", "jamming_density", "springback_eq18_at_jamming_density",
+          "springback_eq21_at_jamming_density"]
 
 
 def row_of(run, j):
@@ -585,6 +586,14 @@ def plot(args):
         ax.plot([c for c, x in xs if x is not None], [math.sqrt(1 - x * x) for c, x in xs if x is not None], "k-", label="Eq. 21 / Eq. 18")
         finish(fig, ax, "fig5_springback.png", "c-bar", "e_u / e0u", "Fig. 5: normalised springback")
 
+        # The same with Eq. 18 at the measured jamming density as D_i (docs/theory.md section 8).
+        if any(math.isfinite(num(r, "springback_eq18_at_jamming_density")) for r in iso):
+            fig, ax = plt.subplots(figsize=(6.4, 4.4))
+            scatter_by_density(ax, "springback", lambda r, v: v / num(r, "springback_eq18_at_jamming_density"))
+            ax.plot([c for c, x in xs if x is not None], [math.sqrt(1 - x * x) for c, x in xs if x is not None], "k-", label="Eq. 21 / Eq. 18")
+            finish(fig, ax, "fig5_springback_measured_di.png", "c-bar", "e_u / e0u (Eq. 18 with D_i = D_J measured)",
+                   "Fig. 5 with the measured jamming density")
+
         fig, ax = plt.subplots(figsize=(6.4, 4.4))
         scatter_by_density(ax, "contact_loss")
         finish(fig, ax, "fig6_contact_loss.png", "c-bar", "contact loss Z0 - Z_u", "Fig. 6: loss of contacts on unloading")
@@ -655,15 +664,16 @@ def report(args):
     num = lambda r, k: float(r[k]) if r.get(k) not in (None, "") else float("nan")
     f3 = lambda v, p=3: "-" if not math.isfinite(v) else f"{v:.{p}g}"
     lines = ["### Isostatic, by material set and D0 (w = 0.5 J/m^2)", "",
-             "| set | D0 | e_u | e_u/e0u | Eq. 21/Eq. 18 | c-bar | Z0 | Delta Z | a/a0 | Eq. 20 | pf/p0 | wall s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| set | D0 | e_u | e_u/e0u | Eq. 21/Eq. 18 | D_J | e_u/e0u (D_i = D_J) | c-bar | Z0 | Delta Z | a/a0 | Eq. 20 | pf/p0 | wall s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     iso = [r for r in rows if r["experiment"] == "isostatic" and num(r, "hard_fraction") == 0]
     for r in sorted(iso, key=lambda r: (r["material"], round(num(r, "relative_density_initial"), 2), num(r, "work_of_adhesion"))):
         if num(r, "work_of_adhesion") != 0.5:
             continue
         e18 = num(r, "springback_eq18")
         lines.append(f"| {r['material']} | {num(r, 'relative_density_initial'):.2f} | {f3(num(r, 'springback'), 4)} | "
-                     f"{f3(num(r, 'springback_over_eq18'))} | {f3(num(r, 'springback_eq21') / e18)} | {f3(num(r, 'cbar'))} | "
+                     f"{f3(num(r, 'springback_over_eq18'))} | {f3(num(r, 'springback_eq21') / e18)} | {f3(num(r, 'jamming_density'), 4)} | "
+                     f"{f3(num(r, 'springback') / num(r, 'springback_eq18_at_jamming_density'))} | {f3(num(r, 'cbar'))} | "
                      f"{f3(num(r, 'coordination_before_unloading'))} | {f3(num(r, 'contact_loss'))} | "
                      f"{f3(num(r, 'contact_radius_ratio_unloaded'))} | {f3(num(r, 'contact_radius_ratio_eq20'))} | "
                      f"{f3(num(r, 'pf_over_p0'))} | {num(r, 'wall_time'):.0f} |")
