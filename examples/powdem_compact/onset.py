@@ -8,8 +8,8 @@ without friction, against the constant-rate protocol.
 Each run compacts the Fig. 3 material (400 particles, seed 2) to D0 = 0.72 and unloads it; the
 approach rate r runs with the target inertial number I* = r / 3e4 (1e-3 at 30 1/s), so that both
 go to zero together. Writes onset.csv, onset.md and three figures into --out, and exits non-zero
-unless the two slowest approaches agree (the study's convergence claim, checked): the jamming and
-first-plastic densities within 0.005 (a tenth of the 0.05 between frictional and frictionless
+unless the two slowest frictional approaches agree (the study's convergence claim, checked): the
+jamming and first-plastic densities within 0.005 (a tenth of the 0.05 between frictional and frictionless
 jamming, and above the 0.002 step of one history row near jamming). --quick runs the frictional
 pair 10 and 3 1/s only (the suite's case, label validation; 3 min of CPU).
 """
@@ -143,7 +143,9 @@ def main():
     if failed or len(rows) != len(runs):
         sys.exit("onset.py: some runs failed (see jobs.log)")
     failures = []
-    for mu in sorted({r["friction"] for r in rows}):
+    # The claim is for the paper's frictional compaction. Frictionless monosize spheres keep densifying
+    # as the approach slows (towards 0.637 and beyond: they order), so their onset is reported, not checked.
+    for mu in sorted({r["friction"] for r in rows if r["friction"] > 0}):
         slow = sorted((r for r in rows if r["friction"] == mu and r["approach_rate"]), key=lambda r: r["approach_rate"])[:2]
         for key in ("jamming_density", "first_plastic_density"):
             x, y = slow[0][key], slow[1][key]

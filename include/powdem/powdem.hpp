@@ -23,6 +23,7 @@
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/contact/species_table.hpp"
 
+#include "powdem/analysis/compaction_onset.hpp"
 #include "powdem/analysis/hencky_strain.hpp"
 #include "powdem/analysis/observation.hpp"
 #include "powdem/analysis/packing_snapshot.hpp"
@@ -54,6 +55,7 @@
 #include "powdem/control/compaction_protocol.hpp"
 #include "powdem/control/controlled_simulation.hpp"
 #include "powdem/control/controller.hpp"
+#include "powdem/control/inertial_number_rate.hpp"
 #include "powdem/control/observer.hpp"
 #include "powdem/control/run.hpp"
 #include "powdem/control/settle_hold.hpp"
