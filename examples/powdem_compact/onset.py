@@ -50,7 +50,7 @@ def plot(out, rows, histories):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     colours = {0.1: "tab:blue", 0.0: "tab:red"}
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
     for mu in sorted({r["friction"] for r in rows}, reverse=True):
         rs = sorted((r for r in rows if r["friction"] == mu and r["approach_rate"]), key=lambda r: r["approach_rate"])
         x = [r["approach_rate"] for r in rs]
@@ -58,7 +58,7 @@ def plot(out, rows, histories):
         ax.plot(x, [r["first_plastic_density"] for r in rs], "s--", color=colours.get(mu), label=f"first plastic, mu = {mu:g}")
         ax.plot(x, [r["half_plastic_density"] for r in rs], "^:", color=colours.get(mu), label=f"half plastic, mu = {mu:g}")
     ax.axhline(0.637, color="k", lw=0.8, ls="--")
-    ax.text(ax.get_xlim()[0], 0.638, " D_i = 0.637 (random close packing)", fontsize=8, va="bottom")
+    ax.text(0.01, 0.638, "D_i = 0.637 (random close packing)", fontsize=8, va="bottom", transform=ax.get_yaxis_transform())
     ax.set_xscale("log")
     ax.set_xlabel("approach rate, 1/s (I* = rate / 3e4)")
     ax.set_ylabel("relative density")

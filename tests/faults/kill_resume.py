@@ -152,7 +152,7 @@ def main():
     timer = wall / max(1, a.kills - len(late))
 
     proc = runner.start(out)
-    landed, stale, missed = 0, [], []
+    landed, stale, missed, landed_modes = 0, [], [], []
     for i, mode in enumerate(schedule, 1):
         delay = rng.uniform(0, timer)
         ckpt_before = entries(out).get("checkpoint.ckpt")
@@ -161,10 +161,12 @@ def main():
         if not killed:
             if proc.returncode != 0:
                 sys.exit(f"FAIL  run {runner.count} exited with {proc.returncode} before kill {i}:\n{log_tail(proc)}")
-            missed.append(f"kill {i} ({mode}): the run finished first")
+            missed.append((mode, f"kill {i} ({mode}): the run finished first"))
+            missed += [(m, f"kill {k} ({m}): not tried, the run had finished") for k, m in enumerate(schedule[i:], i + 1)]
             print(f"kill {i} ({mode}): not needed, the run finished after {after:.3f} s", flush=True)
             break
         landed += 1
+        landed_modes.append(mode)
         problems = faultlib.folder_problems(out, ref)
         left = faultlib.temporaries(out)
         print(f"kill {i} ({mode}, {after:.3f} s after the start of run {runner.count}): "
@@ -194,9 +196,12 @@ def main():
             print(log_tail(proc))
             return faultlib.finish("kill_resume.py")
 
-    missed_ok = all("(summary)" in m for m in missed)  # the last moment of a run can be too short to hit
+    # The last moments of a run can be too short to hit: the summary, and the second history write
+    # (a run resumed near its end rewrites history.csv within a fraction of a second, and on a loaded
+    # machine the poller may not run in between) once a first history kill has landed.
+    missed_ok = all(m == "summary" or (m == "history" and "history" in landed_modes) for m, _ in missed)
     check(landed + len(missed) == a.kills and missed_ok,
-          f"{landed} of {a.kills} kills landed ({missed or 'none missed'})")
+          f"{landed} of {a.kills} kills landed ({[text for _, text in missed] or 'none missed'})")
     check(not faultlib.folder_problems(out, ref), f"B's files are whole: {faultlib.folder_problems(out, ref)}")
     # The lock file is the one name allowed to differ: a run killed after its summary cannot remove
     # it, and a lock nobody holds is free to take (the restarts above take such locks).
