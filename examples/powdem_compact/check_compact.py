@@ -231,6 +231,8 @@ def case_bad_input(a):
     cases.append((["--from-compacted", str(a.dir / "missing.ckpt")], "from-compacted"))
     cases.append((["--precision", "float", "--friction", "0"], "precision"))
     cases.append((["--precision", "half"], "precision"))
+    # Impacts at 30 1/s x 2R yield contacts of 1200 GPa particles in the gas (the bound is 3.1 1/s).
+    cases.append((["--compaction-control", "inertial", "--youngs-modulus", "1.2e12", "--approach-rate", "30"], "approach-rate"))
     for options, name in cases:
         r = subprocess.run([a.exe, "--out", str(a.dir / "out"), *options], capture_output=True, text=True)
         check(r.returncode == 2 and name in (r.stderr + r.stdout), f"{' '.join(options)}: exit 2 naming '{name}'")

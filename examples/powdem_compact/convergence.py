@@ -27,8 +27,8 @@ def studies(quick):
         for d0 in densities:
             runs.append(("fig3", f"N{size}_D{d0:.2f}", ["--particles", str(size), "--relative-density", f"{d0:.2f}"]))
     for rate in ([300, 100] if quick else [1000, 300, 100, 30]):
-        # Under the quasi-static protocol the rate caps the compaction and its approach is a tenth of it.
-        runs.append(("strain_rate", f"rate{rate}", ["--particles", str(n), "--strain-rate", str(rate), "--approach-rate", f"{rate / 10:g}"]))
+        # Under the quasi-static protocol the rate caps the compaction; its approach is a tenth of it (auto).
+        runs.append(("strain_rate", f"rate{rate}", ["--particles", str(n), "--strain-rate", str(rate)]))
     for m in ([1, 10] if quick else [1, 10, 100]):
         runs.append(("mass_scaling", f"mass{m}", ["--particles", str(n), "--mass-scaling", str(m)]))
     for safety in ([0.2] if quick else [0.1, 0.2, 0.4]):

@@ -29,7 +29,6 @@
 #include "powdem/analysis/hencky_strain.hpp"
 #include "powdem/analysis/observation.hpp"
 #include "powdem/analysis/springback.hpp"
-#include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/control/compaction_protocol.hpp"
 #include "powdem/control/run.hpp"
 #include "powdem/integrate/damping.hpp"
@@ -58,12 +57,10 @@ struct StageReport {  // one line of the summary's "stages"; rates are L_max wit
 
 struct Clocks { double before = 0, stage = 0; };  // wall time of earlier runs (resume) and of the stage so far
 
-// The pressure that marks jamming: 1e-4 of the soft-soft contact pressure p0 = 3 Sigma (120 kPa for the Fig. 3
-// material, where the mean contact force is ~1e-3 of the yield force), or 1e-6 E of elastic soft particles.
-// The pressure rises by decades over a few thousandths of D at jamming, so the D is insensitive to the choice.
-inline double jamming_pressure(const Scene& s) {
-    return s.soft_is_elastic() ? 1e-6 * s.youngs_modulus : 1e-4 * 3 * s.yield_stress;
-}
+// The pressure that marks jamming: 1e-6 E of the soft particles (120 kPa for the Fig. 3 material), where the
+// mean Hertz overlap is ~4e-4 R whatever the material. The pressure rises by decades over a few thousandths of D
+// at jamming, so the D is insensitive to the choice.
+inline double jamming_pressure(const Scene& s) { return 1e-6 * s.youngs_modulus; }
 
 inline powdem::CompactionProtocolParameters protocol_parameters(const Scene& s) {
     using namespace powdem;
@@ -71,7 +68,7 @@ inline powdem::CompactionProtocolParameters protocol_parameters(const Scene& s) 
             .die_unloading = s.unloading == "proportional" ? DieUnloading::proportional : DieUnloading::non_proportional,
             .strain_rate = s.strain_rate,
             .compaction_control = s.compaction_control == "inertial" ? CompactionControl::inertial_number : CompactionControl::constant_rate,
-            .inertial_number = s.inertial_number, .approach_rate = s.approach_rate, .initial_density = s.initial_density, .gas_density = s.gas_density,
+            .inertial_number = s.inertial_number, .approach_rate = resolved_approach_rate(s), .initial_density = s.initial_density, .gas_density = s.gas_density,
             .gas_rate_factor = s.gas_rate_factor, .relative_density = s.relative_density, .final_rate_factor = s.final_rate_factor,
             .eq23_slow_fraction = s.eq23_axial_fraction,
             .eq23_second_phase = s.eq23_second_phase == "capped" ? AxialSecondPhase::capped : AxialSecondPhase::slow,

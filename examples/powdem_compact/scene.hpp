@@ -8,13 +8,19 @@
 // cannot work are refused by validate_scene(); the packing-dependent ones (a hard fraction that
 // leaves no particle of a species) by the experiment before anything is written.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "powdem/contact/material.hpp"
+#include "powdem/contact/pair_properties.hpp"
+#include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/tools/parameter_table.hpp"
 #include "powdem/tools/strict_number.hpp"
@@ -52,7 +58,9 @@ struct Scene {
     // at strain_rate throughout (the protocol before issue 15, faster, used by the tool's tests).
     std::string compaction_control = "inertial";  // inertial | constant
     double inertial_number = 1e-3;
-    double approach_rate = 30;                  // 1/s
+    // 0: auto, the smaller of strain_rate / 10 and the impact bound (approach_rate_bound); 30 1/s for
+    // the Fig. 3 material, 3.1 1/s with E = 1200 GPa, whose yield impact speed is 100 x smaller.
+    double approach_rate = 0;                   // 1/s
     // A gas phase at gas_rate_factor x strain_rate up to gas_density (1: none). At 10 x 300 1/s the
     // impacts heat the gas until contacts yield at D = 0.42 (issue 15), so the default has none.
     double gas_rate_factor = 1;
@@ -142,8 +150,9 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
                 "(a gas, jamming) and --strain-rate | constant: at --strain-rate throughout")
         .real("inertial-number", s.inertial_number, {0, 1, powdem::Bound::open, powdem::Bound::closed},
               "--compaction-control inertial: the target inertial number of the compaction")
-        .real("approach-rate", s.approach_rate, RealRange::closed(1e-6, 1e9),
-              "--compaction-control inertial: the slowest compaction rate (a gas and near jamming, where the target cannot be met), 1/s")
+        .real("approach-rate", s.approach_rate, RealRange::closed(0, 1e9),
+              "--compaction-control inertial: the slowest compaction rate (a gas and near jamming, where the target cannot be met), 1/s; "
+              "0: the smaller of --strain-rate / 10 and the impact bound (impacts at rate x 2R below 0.025 x the yield impact speed)")
         .real("gas-rate-factor", s.gas_rate_factor, RealRange::closed(1, 1000),
               "a gas phase below --gas-density at this x --strain-rate (1: none)")
         .real("gas-density", s.gas_density, RealRange::closed(0.36, 0.62), "relative density where the slow compaction starts")
@@ -182,6 +191,25 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
     return t;
 }
 
+// The head-on impact speed that yields a soft-soft contact (PlasticSimilarity::yield_impact_speed),
+// m/s, with the masses as computed (mass scaling included); +inf for elastic soft particles.
+inline double yield_impact_speed(const Scene& s) {
+    const auto pair = powdem::make_pair_properties(s.soft_material(), s.radius, s.radius);
+    const double mass = s.mass_scaling * s.mass_density * 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius, 3);
+    return powdem::PlasticSimilarity<double>{}.yield_impact_speed(pair, mass / 2);
+}
+
+// The fastest approach rate: impacts at rate x 2R stay below 0.025 x the yield impact speed. The
+// compaction heats the gas above the affine speed: impacts at 0.24 of it (the earlier gas phase at
+// 3000 1/s for the Fig. 3 material, or 30 1/s with E = 1200 GPa) yield contacts at D = 0.41-0.42,
+// while 0.025 (300 1/s, Fig. 3) leaves the onset within 0.007 of its slow limit (docs/validation.md).
+inline double approach_rate_bound(const Scene& s) { return 0.025 * yield_impact_speed(s) / (2 * s.radius); }
+
+// The approach rate the run uses: the scene's, or with 0 the smaller of strain_rate / 10 and the bound.
+inline double resolved_approach_rate(const Scene& s) {
+    return s.approach_rate > 0 ? s.approach_rate : std::min(s.strain_rate / 10, approach_rate_bound(s));
+}
+
 // Checks what single-option ranges cannot: combinations. Throws powdem::invalid_parameter.
 inline void validate_scene(const Scene& s) {
     auto fail = [](const std::string& what) { throw powdem::invalid_parameter(what); };
@@ -190,6 +218,16 @@ inline void validate_scene(const Scene& s) {
     };
     if (s.gas_rate_factor != 1) above("gas-density", s.gas_density, "initial-density", s.initial_density);
     above("relative-density", s.relative_density, "gas-density", s.gas_density);
+    if (s.compaction_control == "inertial" && s.approach_rate > approach_rate_bound(s)) {
+        auto g3 = [](double v) {  // three digits: a measure, not a value to retype
+            char b[32];
+            std::snprintf(b, sizeof b, "%.3g", v);
+            return std::string(b);
+        };
+        fail("--approach-rate = " + powdem::format_readable(s.approach_rate) + ": impacts at rate x 2R = " + g3(s.approach_rate * 2 * s.radius) +
+             " m/s exceed 0.025 x the yield impact speed " + g3(yield_impact_speed(s)) +
+             " m/s of the soft pair, and yield contacts in the gas; allowed: [0, " + g3(approach_rate_bound(s)) + "] (0: auto)");
+    }
     if (s.compaction_control == "inertial" && s.approach_rate > s.strain_rate) {
         fail("--approach-rate = " + powdem::format_readable(s.approach_rate) + " must not be above --strain-rate = " +
              powdem::format_readable(s.strain_rate) + " (the cap of the inertial control)");
@@ -229,7 +267,8 @@ inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
             {"hard_fraction", s.hard_fraction},   {"hard_youngs_modulus", s.hard_modulus()},
             {"friction", s.friction},             {"strain_rate", s.strain_rate},
             {"gas_rate_factor", s.gas_rate_factor}, {"gas_density", s.gas_density},
-            {"compaction_control", s.compaction_control}, {"inertial_number", s.inertial_number}, {"approach_rate", s.approach_rate},
+            {"compaction_control", s.compaction_control}, {"inertial_number", s.inertial_number},
+            {"approach_rate", s.compaction_control == "inertial" ? resolved_approach_rate(s) : 0.0},
             {"mass_scaling", s.mass_scaling},     {"damping", s.damping},
             {"time_step_safety", s.time_step_safety}, {"skin", s.skin}, {"max_overlap_ratio", s.max_overlap_ratio},
             {"observe_every", s.observe_every},   {"adhesion_model", s.adhesion_model}, {"precision", s.precision},

@@ -42,10 +42,8 @@ void Experiment<Model>::finish() {
         }
     }
     // The impacts of the compaction against the pair's yield speed: relative speeds ~ rate x d.
-    const auto pair_d = powdem::make_pair_properties(s_.soft_material(), s_.radius, s_.radius);
-    const double mass = s_.mass_scaling * s_.mass_density * 4.0 / 3.0 * std::numbers::pi * std::pow(s_.radius, 3);
-    const double yield_speed = powdem::PlasticSimilarity<double>{}.yield_impact_speed(pair_d, mass / 2);
-    const double approach = s_.compaction_control == "inertial" ? s_.approach_rate : s_.strain_rate * s_.gas_rate_factor;
+    const double yield_speed = yield_impact_speed(s_);
+    const double approach = s_.compaction_control == "inertial" ? resolved_approach_rate(s_) : s_.strain_rate * s_.gas_rate_factor;
     std::uint64_t steps = 0;
     for (const auto& r : reports_) steps += r.steps;
     auto number = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };

@@ -198,8 +198,7 @@ def plan_groups(args):
         rate = REFERENCE_RATE * REFERENCE_RADIUS / r
         for d0 in densities:
             opts = ["--experiment", "isostatic", "--youngs-modulus", f"{e:g}", "--yield-stress", f"{sigma:g}",
-                    "--radius", f"{r:g}", "--strain-rate", f"{rate:g}",
-                    "--approach-rate", f"{rate / 10:g}", "--relative-density", d(d0)]
+                    "--radius", f"{r:g}", "--strain-rate", f"{rate:g}", "--relative-density", d(d0)]
             groups.append((group_name("isostatic", name, d0, 0), opts, [(f"w{w(x)}", ["--work-of-adhesion", w(x)]) for x in adhesion]))
     if "closed-die" in experiments:
         for d0 in closed_die_densities:
