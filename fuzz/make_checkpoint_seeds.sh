@@ -11,8 +11,9 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 common=(--particles 20 --observe-every 2000 --checkpoint-every 500 --no-plot --quiet)
 cd "$work"
-# Step 1000: the gas phase; 42500: the settle hold after unloading (the run has ~46000 steps).
-for step in 1000 42500; do
+# Step 1000: early in the compaction; 343000: the settle hold after unloading (the default scene's
+# quasi-static compaction makes the run 345416 steps long).
+for step in 1000 343000; do
   rc=0
   "$exe" "${common[@]}" --stop-after "$step" --out "stop$step" >/dev/null || rc=$?
   if ((rc != 4)); then
