@@ -1,11 +1,13 @@
-// Writes the three flag regressions of fuzz/regressions/fuzz_checkpoint/ (fuzz/README.md): a real
-// checkpoint with one yes/no byte of a section set to 2 and a correct checksum, so that only the
-// flag check on restore (require_flag, core/error.hpp) can refuse it. Rewrite them with this
-// program when the layout of a section changes (the inputs must reach the flag, not a size check):
+// Writes the crafted regressions of fuzz/regressions/fuzz_checkpoint/ (fuzz/README.md) from a real
+// checkpoint, each with a correct checksum: three with one yes/no byte of a section set to 2, so
+// that only the flag check on restore (require_flag, core/error.hpp) can refuse them, and one with
+// particle 1 moved onto particle 0 (the Simulation constructor's runaway-overlap failure). Rewrite
+// them with this program when the layout of a section changes (they must reach their check, not a
+// size check):
 //
-//   g++ -std=c++20 -O1 -Iinclude -Iexamples/powdem_compact -I/usr/include/eigen3 fuzz/make_flag_regressions.cpp \
-//       -o /tmp/make_flag_regressions
-//   /tmp/make_flag_regressions fuzz/corpus/fuzz_checkpoint/step343000.ckpt fuzz/regressions/fuzz_checkpoint
+//   g++ -std=c++20 -O1 -Iinclude -Iexamples/powdem_compact -I/usr/include/eigen3 fuzz/make_checkpoint_regressions.cpp \
+//       -o /tmp/make_checkpoint_regressions
+//   /tmp/make_checkpoint_regressions fuzz/corpus/fuzz_checkpoint/step343000.ckpt fuzz/regressions/fuzz_checkpoint
 
 #include <cstdio>
 #include <exception>
@@ -27,7 +29,7 @@ using Sim = powdem::Simulation<Model, powdem::LocalDamping<double>, false>;
 
 int main(int argc, char** argv) try {
     if (argc != 3) {
-        std::fprintf(stderr, "usage: make_flag_regressions SEED.ckpt OUT_DIR\n");
+        std::fprintf(stderr, "usage: make_checkpoint_regressions SEED.ckpt OUT_DIR\n");
         return 2;
     }
     const std::filesystem::path seed = argv[1], out = argv[2];
@@ -52,8 +54,14 @@ int main(int argc, char** argv) try {
         at.entered = 2;
         c.put_value("powdem.stage_position", at);
     });
+    {
+        auto ck = powdem::load_checkpoint<Sim::State>(seed);
+        ck.state.particles.position.at(1) = ck.state.particles.position.at(0);
+        powdem::save_checkpoint(out / "simulation_failure_overlap.ckpt", ck.state, ck.sections);
+        std::printf("wrote %s\n", (out / "simulation_failure_overlap.ckpt").c_str());
+    }
     return 0;
 } catch (const std::exception& e) {
-    std::fprintf(stderr, "make_flag_regressions: %s\n", e.what());
+    std::fprintf(stderr, "make_checkpoint_regressions: %s\n", e.what());
     return 1;
 }
