@@ -88,19 +88,57 @@ def main():
         w = csv.DictWriter(f, fieldnames=["run", "quantity", "n", "mean", "std", "relative_std"])
         w.writeheader()
         w.writerows(table)
-    cell = lambda r: f"{r['mean']:.4g} +- {r['std']:.2g}" if math.isfinite(r["std"]) else f"{r['mean']:.4g}"
-    columns = ["springback", "springback_over_eq18", "springback_over_eq18_at_jamming_density", "springback_over_eq21",
-               "coordination_before_unloading", "contact_loss", "contact_radius_ratio_unloaded", "pf_over_p0",
-               "springback_axial_over_transverse", "pf_over_homogeneous_same_seed", "jamming_density"]
     by = {}
     for r in table:
         by.setdefault(r["run"], {})[r["quantity"]] = r
-    md = ["| run | seeds | " + " | ".join(columns) + " |", "|" + "---|" * (len(columns) + 2)]
-    for run, qs in sorted(by.items()):
-        n = max(r["n"] for r in qs.values())
-        md.append(f"| {run} | {n} | " + " | ".join(cell(qs[c]) if c in qs else "-" for c in columns) + " |")
-    (out / "scatter.md").write_text("\n".join(md) + "\n")
+    (out / "scatter.md").write_text(tables(by) + "\n")
     print(f"seed_scatter.py: {len(by)} runs over {len(a.sweeps)} sweeps; wrote {out / 'scatter.csv'} and scatter.md")
+
+
+def tables(by):
+    """The tables of docs/validation.md: each cell mean +- std over the seeds (n in the header)."""
+    def cell(run, q, digits=3):
+        r = by.get(run, {}).get(q)
+        if r is None:
+            return "-"
+        return f"{r['mean']:.{digits}g} +- {r['std']:.2g}" if math.isfinite(r["std"]) else f"{r['mean']:.{digits}g}"
+
+    def seeds(run):
+        return max((r["n"] for r in by.get(run, {}).values()), default=0)
+
+    md = ["#### Isostatic, by material set and D0 (w = 0.5 J/m^2)", "",
+          "| set | D0 | seeds | e_u | e_u/e0u | D_J | e_u/e0u (D_i = D_J) | e_u/Eq. 21 | Z0 | Delta Z | a/a0 | pf/p0 |",
+          "|" + "---|" * 12]
+    for material in ("fig3", "E1200", "R15"):
+        for d0 in ("0.70", "0.75", "0.80", "0.85", "0.90", "0.95"):
+            run = f"isostatic_{material}_D{d0}_f0_w0.5"
+            if run in by:
+                md.append(f"| {material} | {d0} | {seeds(run)} | {cell(run, 'springback')} | {cell(run, 'springback_over_eq18')} | "
+                          f"{cell(run, 'jamming_density', 4)} | {cell(run, 'springback_over_eq18_at_jamming_density')} | "
+                          f"{cell(run, 'springback_over_eq21')} | {cell(run, 'coordination_before_unloading')} | {cell(run, 'contact_loss')} | "
+                          f"{cell(run, 'contact_radius_ratio_unloaded')} | {cell(run, 'pf_over_p0')} |")
+    md += ["", "#### Isostatic, Fig. 3 material at D0 = 0.80, by work of adhesion", "",
+           "| w J/m^2 | seeds | c-bar | e_u/e0u | e_u/Eq. 21 | Delta Z | a/a0 | pf/p0 |", "|" + "---|" * 8]
+    for w in ("0.01", "0.1", "0.5", "1", "5", "10", "50"):
+        run = f"isostatic_fig3_D0.80_f0_w{w}"
+        if run in by:
+            md.append(f"| {w} | {seeds(run)} | {cell(run, 'cbar')} | {cell(run, 'springback_over_eq18')} | {cell(run, 'springback_over_eq21')} | "
+                      f"{cell(run, 'contact_loss')} | {cell(run, 'contact_radius_ratio_unloaded')} | {cell(run, 'pf_over_p0')} |")
+    md += ["", "#### Closed die (Fig. 3 material, w = 0.5 J/m^2): axial / transverse springback", "",
+           "| D0 | seeds | proportional (Eq. 22) | non-proportional (Eq. 23) |", "|---|---|---|---|"]
+    for d0 in ("0.70", "0.75", "0.80", "0.85", "0.90", "0.95"):
+        p, n = (f"closed-die_fig3_D{d0}_f0_{u}_w0.5" for u in ("proportional", "non-proportional"))
+        if p in by:
+            md.append(f"| {d0} | {seeds(p)} | {cell(p, 'springback_axial_over_transverse')} | {cell(n, 'springback_axial_over_transverse')} |")
+    md += ["", "#### Composites (hard particles 10 x E, w = 0.5 J/m^2)", "",
+           "| D0 | f2 | seeds | e_u | pf/p0 | pf / homogeneous (same seed) |", "|---|---|---|---|---|---|"]
+    for d0 in ("0.80", "0.90"):
+        for f2 in ("0.1", "0.2", "0.3", "0.4"):
+            run = f"isostatic_fig3_D{d0}_f{f2}_w0.5"
+            if run in by:
+                md.append(f"| {d0} | {f2} | {seeds(run)} | {cell(run, 'springback')} | {cell(run, 'pf_over_p0')} | "
+                          f"{cell(run, 'pf_over_homogeneous_same_seed')} |")
+    return "\n".join(md)
 
 
 if __name__ == "__main__":
