@@ -100,10 +100,6 @@ def main():
                          "contact_loss": j["contact_loss"], "wall": j["performance"]["wall_time"]})
     if not rows:
         sys.exit("closed_die.py: no run finished")
-    with open(out / "closed_die.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
     md = ["| study | N | D0 | seed | rate 1/s | unloading | w | c-bar | s33/s_t at D0 | s33/s_t below 0.1 P0 | axial | transverse | "
           "axial/transverse | bulk | Delta Z |", "|" + "---|" * 15]
     for r in rows:
@@ -112,8 +108,7 @@ def main():
                   f"{'-' if r['axial_over_transverse_stress_below_0.1_p0'] is None else '%.3f' % r['axial_over_transverse_stress_below_0.1_p0']} | "
                   f"{r['axial']:.5f} | "
                   f"{r['transverse']:.5f} | {r['ratio']:.3f} | {r['bulk']:.5f} | {r['contact_loss']:.2f} |")
-    (out / "closed_die.md").write_text("\n".join(md) + "\n")
-    print("\n".join(md))
+    study_jobs.write_tables(out, "closed_die", rows, md)
     try:
         import matplotlib
         matplotlib.use("Agg")

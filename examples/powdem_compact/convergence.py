@@ -8,7 +8,6 @@ Every run is one powdem-compact call, run through GNU parallel; a run whose summ
 rerun. Writes convergence.csv and convergence.md (the tables of docs/validation.md) into --out.
 --quick runs a reduced set at 150 particles (a smoke test of the script).
 """
-import csv
 import json
 import sys
 
@@ -72,11 +71,8 @@ def main():
                "worst_unbalanced_force_ratio": j["quasi_static_worst"]["unloading_above_0.1_p0"]["unbalanced_force_ratio"]}
         row.update({k: j[k] for k in KEYS})
         rows.append(row)
-    fields = list(rows[0].keys()) if rows else []
-    with open(out / "convergence.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
+    if not rows:
+        sys.exit("convergence.py: no run finished")
     fmt = lambda v, f="{:.4g}": "-" if v is None else f.format(v)
     md = ["| study | run | N | D0 | rate 1/s | mass scaling | dt/dt_c | seed | e_u | e_u/e0u | Z0 | Delta Z | a/a0 | pf/p0 | "
           "pf kPa | worst I | worst UFR | wall s |", "|" + "---|" * 18]
@@ -88,8 +84,7 @@ def main():
                   f"{fmt(r['pf_over_p0'], '{:.3g}')} | {fmt(r['tensile_failure_pressure'] / 1e3, '{:.1f}')} | "
                   f"{fmt(r['worst_inertial_number'], '{:.2g}')} | "
                   f"{fmt(r['worst_unbalanced_force_ratio'], '{:.2g}')} | {r['wall_time']:.1f} |")
-    (out / "convergence.md").write_text("\n".join(md) + "\n")
-    print("\n".join(md))
+    study_jobs.write_tables(out, "convergence", rows, md)
     if failed or len(rows) != len(runs):
         sys.exit("convergence.py: some runs failed (see jobs.log)")
     # Every variant is a converged-enough run of the same compact: its springback is of Eq. 18's order

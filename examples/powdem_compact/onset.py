@@ -120,10 +120,6 @@ def main():
         histories[label] = read_history(folder)
     if not rows:
         sys.exit("onset.py: no run finished")
-    with open(out / "onset.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
     fmt = lambda v, f="{:.4f}": "-" if v is None else f.format(v)
     md = ["| mu | compaction | D_J | Z at D_J | first plastic | half plastic | never yielded at 0.60 / 0.65 / 0.70 | Z0 | c-bar | e_u | "
           "e_u / Eq. 18 (D_i 0.637) | e_u / Eq. 18 (D_i = D_J) | e_u / Eq. 21 (D_i = D_J) | compaction steps | wall s |", "|" + "---|" * 15]
@@ -136,8 +132,7 @@ def main():
                   f"{fmt(r['springback_eq18_at_jamming_density'] and r['springback'] / r['springback_eq18_at_jamming_density'], '{:.3f}')} | "
                   f"{fmt(r['springback_eq21_at_jamming_density'] and r['springback'] / r['springback_eq21_at_jamming_density'], '{:.3f}')} | "
                   f"{r['compaction_steps']} | {r['compaction_wall']:.1f} |")
-    (out / "onset.md").write_text("\n".join(md) + "\n")
-    print("\n".join(md))
+    study_jobs.write_tables(out, "onset", rows, md)
     if not a.no_plot:
         plot(out, rows, histories)
     if failed or len(rows) != len(runs):

@@ -38,3 +38,14 @@ def run_parallel(lines, path, jobs):
     path.write_text("".join(line + "\n" for line in lines))
     return subprocess.run(["parallel", "--will-cite", "--jobs", str(jobs), "--joblog", str(path.with_suffix(".log")), "::::",
                            str(path)]).returncode
+
+
+def write_tables(out, name, rows, markdown):
+    """out/name.csv (the rows, keys as columns) and out/name.md (the markdown lines, also printed)."""
+    import csv
+    with open(out / f"{name}.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    (out / f"{name}.md").write_text("\n".join(markdown) + "\n")
+    print("\n".join(markdown))
