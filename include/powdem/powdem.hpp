@@ -9,6 +9,7 @@
 
 #include "powdem/contact/adhesion_regime.hpp"
 #include "powdem/contact/concepts.hpp"
+#include "powdem/contact/contact_kinematics.hpp"
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/coulomb_friction.hpp"
 #include "powdem/contact/crown_profile.hpp"
@@ -18,12 +19,15 @@
 #include "powdem/contact/material.hpp"
 #include "powdem/contact/mesarovic_johnson.hpp"
 #include "powdem/contact/no_law.hpp"
+#include "powdem/contact/normal_dashpot.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/contact/species_table.hpp"
+#include "powdem/contact/tsuji_damping.hpp"
 
 #include "powdem/analysis/compaction_onset.hpp"
+#include "powdem/analysis/head_on_collision.hpp"
 #include "powdem/analysis/hencky_strain.hpp"
 #include "powdem/analysis/observation.hpp"
 #include "powdem/analysis/packing_snapshot.hpp"

@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "powdem/contact/contact_history.hpp"
+#include "powdem/contact/contact_kinematics.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/core/types.hpp"
@@ -26,11 +27,19 @@ concept law_has_history = requires { typename L::history_type; };
 template <class L>
 concept law_history_is_contact_history = law_has_history<L> && ContactHistory<typename L::history_type>;
 template <class L>
-concept normal_law_evaluates = law_has_real_scalar<L> && law_has_history<L> &&
+concept normal_law_evaluates_overlap = law_has_real_scalar<L> && law_has_history<L> &&
     requires(const L& law, typename L::scalar_type h, const PairProperties<typename L::scalar_type>& pair,
              typename L::history_type& history) {
         { law.evaluate(h, pair, history) } noexcept -> std::same_as<NormalResponse<typename L::scalar_type>>;
     };
+template <class L>
+concept normal_law_evaluates_motion = law_has_real_scalar<L> && law_has_history<L> &&
+    requires(const L& law, const ContactKinematics<typename L::scalar_type>& k,
+             const PairProperties<typename L::scalar_type>& pair, typename L::history_type& history) {
+        { law.evaluate(k, pair, history) } noexcept -> std::same_as<NormalResponse<typename L::scalar_type>>;
+    };
+template <class L>
+concept normal_law_evaluates = normal_law_evaluates_overlap<L> || normal_law_evaluates_motion<L>;
 template <class L>
 concept normal_law_has_stiffness = law_has_real_scalar<L> && law_has_history<L> &&
     requires(const L& law, typename L::scalar_type h, const PairProperties<typename L::scalar_type>& pair,
@@ -62,7 +71,9 @@ concept tangential_law_has_stiffness = law_has_real_scalar<L> &&
 ///   - L is copy-constructible (a model holds its laws by value);
 ///   - `law.evaluate(h, pair, history)`, const and noexcept: the NormalResponse<T> at overlap h
 ///     (> 0: interpenetration), advancing history. Its contact_radius a is the radius of the
-///     contact (CoulombFriction's sticking stiffness is 2 E_pq a; a = 0: no tangential resistance);
+///     contact (CoulombFriction's sticking stiffness is 2 E_pq a; a = 0: no tangential resistance).
+///     A law that needs the contact's motion (a dashpot) has `law.evaluate(k, pair, history)` with
+///     a ContactKinematics<T> k instead (NormalLawSeesMotion): it also gets dh/dt, m_pq and dt;
 ///   - `law.stiffness(h, pair, history)`, const: an upper bound of |dN/dh| in the current state, for
 ///     the critical time step (history is not advanced);
 ///   - `law.interaction_range(pair)`, const: the largest surface gap (m, >= 0) at which the law can
@@ -71,6 +82,24 @@ template <class L>
 concept NormalLaw = detail::law_has_real_scalar<L> && detail::law_history_is_contact_history<L> &&
                     std::copy_constructible<L> && detail::normal_law_evaluates<L> &&
                     detail::normal_law_has_stiffness<L> && detail::normal_law_has_range<L>;
+
+/// A NormalLaw whose evaluate reads the contact's motion (ContactKinematics: dh/dt, m_pq, dt), not
+/// the overlap alone. The engine measures the motion only for such a law.
+template <class L>
+concept NormalLawSeesMotion = NormalLaw<L> && detail::normal_law_evaluates_motion<L>;
+
+/// law's response to the contact k, whichever form its evaluate takes: a law that does not see
+/// the motion gets k.overlap alone.
+template <NormalLaw L>
+[[nodiscard]] NormalResponse<typename L::scalar_type> evaluate_normal_law(
+    const L& law, const ContactKinematics<typename L::scalar_type>& k,
+    const PairProperties<typename L::scalar_type>& pair, typename L::history_type& history) noexcept {
+    if constexpr (detail::normal_law_evaluates_motion<L>) {
+        return law.evaluate(k, pair, history);
+    } else {
+        return law.evaluate(k.overlap, pair, history);
+    }
+}
 
 /// A tangential contact law, L, with T = L::scalar_type and H = L::history_type:
 ///   - T, H and copying as for NormalLaw;
@@ -96,7 +125,7 @@ constexpr bool check_normal_law() {
     static_assert(std::copy_constructible<L>, "NormalLaw: the law must be copy-constructible");
     static_assert(normal_law_evaluates<L>,
                   "NormalLaw: needs `NormalResponse<T> evaluate(T overlap, const PairProperties<T>&, history_type&) "
-                  "const noexcept`");
+                  "const noexcept` (or, to see the motion, the same with `const ContactKinematics<T>&` first)");
     static_assert(normal_law_has_stiffness<L>,
                   "NormalLaw: needs `T stiffness(T overlap, const PairProperties<T>&, const history_type&) const`");
     static_assert(normal_law_has_range<L>,

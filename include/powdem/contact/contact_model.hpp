@@ -9,6 +9,7 @@
 
 #include "powdem/contact/concepts.hpp"
 #include "powdem/contact/contact_history.hpp"
+#include "powdem/contact/contact_kinematics.hpp"
 #include "powdem/contact/lanes/contact_lanes.hpp"
 #include "powdem/contact/lanes/coulomb_friction_lanes.hpp"
 #include "powdem/contact/lanes/hertz_lanes.hpp"
@@ -20,14 +21,6 @@
 #include "powdem/core/types.hpp"
 
 namespace powdem {
-
-/// The geometry of one contact for one step, as the caller (engine or harness) measures it.
-template <Real T>
-struct ContactKinematics {
-    T overlap{};                                                  ///< h = r_p + r_q - |x_q - x_p|
-    Vector3<T> normal = Vector3<T>::UnitX();                      ///< unit, from the first particle to the second
-    Vector3<T> tangential_increment = Vector3<T>::Zero();         ///< relative displacement of the first particle
-};
 
 /// The force of one contact, on its first particle.
 template <Real T>
@@ -86,6 +79,9 @@ public:
     using history_type = detail::CombinedHistory<typename Normal::history_type, typename Tangential::history_type>;
     /// False when the tangential law is NoTangentialForce: no tangential work or memory.
     static constexpr bool has_tangential = !std::is_same_v<Tangential, NoTangentialForce<scalar_type>>;
+    /// True when the normal law reads the contact's motion (NormalLawSeesMotion): only then does
+    /// the engine measure dh/dt and m_pq per contact.
+    static constexpr bool sees_motion = NormalLawSeesMotion<Normal>;
 
     /// The model evaluates lanes of contacts at once (evaluate_lanes), which the engine then calls
     /// instead of evaluate per contact: when the tangential law has a lane kernel (LaneKernel), or
@@ -120,7 +116,7 @@ public:
                                                      const PairProperties<scalar_type>& pair,
                                                      history_type& history) const noexcept {
         ContactForce<scalar_type> out;
-        out.normal = normal_.evaluate(k.overlap, pair, history.normal);
+        out.normal = evaluate_normal_law(normal_, k, pair, history.normal);
         if constexpr (has_tangential) {
             out.tangential = tangential_.evaluate(k.normal, k.tangential_increment, out.normal, pair, history.tangential);
         }
@@ -146,7 +142,14 @@ public:
                 const PairProperties<scalar_type> p = pair(k);
                 // As the engine's scalar loop: a pair out of range with nothing recorded is not evaluated.
                 if (!pair_needs_evaluation(c.overlap[k], normal_.interaction_range(p), h)) continue;
-                const NormalResponse<scalar_type> r = normal_.evaluate(c.overlap[k], p, h.normal);
+                ContactKinematics<scalar_type> kin;
+                kin.overlap = c.overlap[k];
+                if constexpr (sees_motion) {
+                    kin.overlap_rate = c.overlap_rate[k];
+                    kin.effective_mass = c.effective_mass[k];
+                    kin.time_step = c.time_step;
+                }
+                const NormalResponse<scalar_type> r = evaluate_normal_law(normal_, kin, p, h.normal);
                 c.normal_force[k] = r.force;
                 c.contact_radius[k] = r.contact_radius;
                 c.touching[k] = in_contact(r.state) ? scalar_type(1) : scalar_type(0);
@@ -181,7 +184,9 @@ public:
             return kn;
         } else {
             auto scratch = history.normal;  ///< the state is not advanced by a stiffness query
-            const auto response = normal_.evaluate(overlap, pair, scratch);
+            ContactKinematics<scalar_type> at_rest;  // the contact radius is that of the contact at rest
+            at_rest.overlap = overlap;
+            const auto response = evaluate_normal_law(normal_, at_rest, pair, scratch);
             return std::max(kn, tangential_.stiffness(response, pair));
         }
     }

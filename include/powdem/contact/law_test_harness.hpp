@@ -25,6 +25,17 @@
 
 namespace powdem::harness {
 
+/// law's response at overlap h with the contact at rest: a law that sees the motion (a dashpot)
+/// is driven quasi-statically, dh/dt = 0.
+template <NormalLaw Law>
+[[nodiscard]] NormalResponse<typename Law::scalar_type> at_rest(const Law& law, typename Law::scalar_type h,
+                                                                const PairProperties<typename Law::scalar_type>& pair,
+                                                                typename Law::history_type& history) noexcept {
+    ContactKinematics<typename Law::scalar_type> k;
+    k.overlap = h;
+    return evaluate_normal_law(law, k, pair, history);
+}
+
 template <Real T>
 struct LawSample {
     T overlap{};
@@ -100,7 +111,7 @@ template <NormalLaw Law>
     std::vector<LawSample<typename Law::scalar_type>> samples;
     samples.reserve(path.size());
     for (const auto h : path) {
-        const auto r = law.evaluate(h, pair, history);
+        const auto r = at_rest(law, h, pair, history);
         samples.push_back({h, r.force, r.contact_radius, law.stiffness(h, pair, history), r.state});
     }
     return samples;
@@ -178,10 +189,10 @@ template <NormalLaw Law>
     using T = typename Law::scalar_type;
     std::vector<T> forward;
     forward.reserve(path.size());
-    for (const T h : path) forward.push_back(law.evaluate(h, pair, history).force);
+    for (const T h : path) forward.push_back(at_rest(law, h, pair, history).force);
     T worst = T(0);
     for (std::size_t i = path.size(); i-- > 0;) {
-        worst = std::max(worst, std::abs(law.evaluate(path[i], pair, history).force - forward[i]));
+        worst = std::max(worst, std::abs(at_rest(law, path[i], pair, history).force - forward[i]));
     }
     return worst;
 }

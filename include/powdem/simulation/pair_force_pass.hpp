@@ -186,6 +186,7 @@ private:
             lane_normals(s);
             if constexpr (Rotations && Model::has_tangential) add_spin(in, s, start, n);
             if constexpr (Model::has_tangential) lane_increments(s, in.time_step);
+            if constexpr (model_sees_motion<Model>) lane_overlap_rates(s, in.time_step);
             evaluate_law(in, s, start, n);
             lane_forces(s);
             if (direct) {
@@ -227,6 +228,7 @@ private:
         const Vector3<T>* x = in.particles.position.data();
         const Vector3<T>* v = in.particles.velocity.data();
         const T* r = in.particles.radius.data();
+        const T* m = in.particles.mass.data();
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
         const std::uint8_t* image = layout_.image().data();
@@ -241,12 +243,13 @@ private:
             s.bz[k] = branch[2];
             s.radius_sum[k] = r[i] + r[j];
             s.radius_min[k] = std::min(r[i], r[j]);
-            if constexpr (Model::has_tangential) {
+            if constexpr (Model::has_tangential || model_sees_motion<Model>) {
                 const Vector3<T> relative = v[i] - v[j] - l * branch;
                 s.relative_x[k] = relative[0];
                 s.relative_y[k] = relative[1];
                 s.relative_z[k] = relative[2];
             }
+            if constexpr (model_sees_motion<Model>) s.law.effective_mass[k] = m[i] * m[j] / (m[i] + m[j]);
             if (!uniform) {
                 const PairProperties<T> pair = pair_properties_of(in.species, in.particles, i, j);
                 s.law.effective_radius[k] = pair.effective_radius;
@@ -258,6 +261,7 @@ private:
             s.radius_sum[k] = T(-1);
             s.radius_min[k] = T(1);
             s.relative_x[k] = s.relative_y[k] = s.relative_z[k] = T(0);
+            if constexpr (model_sees_motion<Model>) s.law.effective_mass[k] = T(1);
             if (!uniform) s.law.effective_radius[k] = s.law.effective_modulus[k] = T(1);
         }
     }
@@ -311,6 +315,11 @@ private:
                                          Vector3<T>::Zero()};
                 if constexpr (Model::has_tangential) {
                     kin.tangential_increment = Vector3<T>(c.increment_x[k], c.increment_y[k], c.increment_z[k]);
+                }
+                if constexpr (model_sees_motion<Model>) {
+                    kin.overlap_rate = c.overlap_rate[k];
+                    kin.effective_mass = c.effective_mass[k];
+                    kin.time_step = c.time_step;
                 }
                 const ContactForce<T> f = in.model.evaluate(kin, pair_of(p), history);
                 if (!in_contact(f.normal.state)) continue;

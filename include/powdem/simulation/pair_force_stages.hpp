@@ -74,6 +74,17 @@ inline void lane_increments(PairLanes<T>& s, T dt) noexcept {
     }
 }
 
+/// Stage 2c, all lanes, for a normal law that sees the motion: dh/dt = n . (v_first - v_second)
+/// (the spin adds nothing along n) and the step.
+template <Real T>
+inline void lane_overlap_rates(PairLanes<T>& s, T dt) noexcept {
+    auto& c = s.law;
+    for (int k = 0; k < PairLanes<T>::width; ++k) {
+        c.overlap_rate[k] = c.normal_x[k] * s.relative_x[k] + c.normal_y[k] * s.relative_y[k] + c.normal_z[k] * s.relative_z[k];
+    }
+    c.time_step = dt;
+}
+
 /// Stage 4, all lanes: the force on the first particle, -N n + T (0 out of touch), and h / min(r).
 template <Real T>
 inline void lane_forces(PairLanes<T>& s) noexcept {

@@ -146,13 +146,22 @@ public:
     /// (1/2) sum m v^2 of the fluctuating velocities (+ rotations), scaled masses.
     [[nodiscard]] T kinetic_energy() const noexcept { return particles_.kinetic_energy(); }
 
-    /// Calls visit(ContactView) for every listed pair whose surfaces are in touch.
+    /// Calls visit(ContactView) for every listed pair whose surfaces are in touch. Its force is the
+    /// model's at the current positions and, for a law that sees the motion (a dashpot), the
+    /// current velocities: the full force, dashpot included.
     template <class Visitor>
     void for_each_contact(Visitor&& visit) const {
         for_each_listed_geometry([&](std::size_t i, std::size_t j, std::size_t p, const PairGeometry<T>& g) {
             const PairProperties<T> pair = pair_of(i, j);
             auto copy = store_[p];
             ContactKinematics<T> k{g.overlap, g.normal, Vector3<T>::Zero()};
+            if constexpr (model_sees_motion<Model>) {
+                const auto& v = particles_.velocity;
+                const auto& m = particles_.mass;
+                k.overlap_rate = g.normal.dot(v[i] - v[j] - velocity_gradient_ * g.branch);
+                k.effective_mass = m[i] * m[j] / (m[i] + m[j]);
+                k.time_step = time_step_;
+            }
             const ContactForce<T> f = model_.evaluate(k, pair, copy);
             if (!in_contact(f.normal.state)) return;
             visit(ContactView<Model>{i, j, pair, store_[p], f, g.branch, g.normal, g.overlap});

@@ -87,6 +87,12 @@ inline constexpr bool model_has_pair_properties_hook =
         m.pair_properties_changed(pair, history);
     };
 
+/// True when M declares `static constexpr bool sees_motion = true` (ContactModel: its normal law is
+/// a NormalLawSeesMotion): the engine then fills ContactKinematics' overlap_rate, effective_mass
+/// and time_step (and the lanes' columns of them); for any other model it leaves them 0.
+template <class M>
+inline constexpr bool model_sees_motion = requires { requires M::sees_motion; };
+
 /// True when the engine evaluates M in lanes: the model declares a lane kernel and the build has
 /// SIMD selects (lanes_vectorise, contact/lanes/contact_lanes.hpp).
 template <class M>

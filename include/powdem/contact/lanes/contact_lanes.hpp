@@ -31,6 +31,10 @@ struct ContactLanes {
     Column normal_x, normal_y, normal_z;             ///< unit normal, first to second
     Column increment_x, increment_y, increment_z;    ///< tangential displacement increment of the first
     Column effective_radius, effective_modulus;      ///< r_pq, E_pq (Eq. 1-2)
+    // In, filled only for a model whose normal law sees the motion (ContactModel::sees_motion).
+    Column overlap_rate;                             ///< dh/dt, > 0 approaching
+    Column effective_mass;                           ///< m_pq (1 in unused lanes)
+    T time_step{};                                   ///< dt of the step
 
     // Out, per contact, as NormalResponse and the tangential force hold them.
     Column normal_force;                             ///< N, compressive positive
