@@ -148,6 +148,22 @@ def case_composite(a):
     check(j["tensile_failure_pressure"] > 0, "the composite has a tensile strength")
 
 
+def case_pair_friction(a):
+    # The per-pair table end to end: soft-hard contacts without friction, hard-hard ones at 0.3, and
+    # a frictionless compaction (the pairs' friction from D0 on); the scene records all three.
+    out = a.dir / "run"
+    run(a.exe, out, "--hard-fraction", "0.2", "--friction-soft-hard", "0", "--friction-hard-hard", "0.3",
+        "--compaction-friction", "0", "--no-plot")
+    j = check_files(out, [])
+    check("soft-hard 0, hard-hard 0.3, 0 during compaction" in j["law"], f"the law names the per-pair friction: {j['law']}")
+    check_unloading_physics(j)
+    scene = (out / "scene.toml").read_text()
+    for line in ("friction-soft-hard = 0.0", "friction-hard-hard = 0.3", "compaction-friction = 0.0"):
+        check(line in scene, f"scene.toml: {line}")
+    # (Where it jams is the physics of docs/validation.md, at the quasi-static protocol; this small
+    # run's fast gas phase would not show it. The engine's tests check the friction per pair.)
+
+
 def case_cohesionless(a):
     out = a.dir / "run"
     run(a.exe, out, "--work-of-adhesion", "0", "--friction", "0", "--no-plot")
@@ -313,6 +329,7 @@ def main():
     a.dir.mkdir(parents=True)
     cases = {"isostatic": case_isostatic, "closed_die_proportional": lambda a: case_closed_die(a, "proportional"),
              "closed_die_non_proportional": lambda a: case_closed_die(a, "non-proportional"), "composite": case_composite,
+             "pair_friction": case_pair_friction,
              "cohesionless": case_cohesionless, "elastic": case_elastic, "resume": case_resume,
              "compacted_reuse": case_compacted_reuse, "threads": case_threads, "bad_input": case_bad_input, "sweep": case_sweep,
              "float": case_float}

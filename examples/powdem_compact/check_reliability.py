@@ -84,6 +84,13 @@ def case_values(a):
     refused(a, out, ["--hard-fraction", "0.001", "--particles", "150"], "--hard-fraction", "(no hard particle) ")
     # --skin 0 was advertised as allowed and always failed in the gas stage.
     refused(a, out, ["--skin", "0"], "--skin")
+    # Per-pair friction: -1 (unset) or [0, 10]; the pairs with hard particles need some.
+    for name in ["friction-soft-hard", "friction-hard-hard", "compaction-friction"]:
+        refused(a, out, [f"--{name}", "nan"], f"--{name}")
+        refused(a, out, [f"--{name}", "-0.5", "--hard-fraction", "0.2"], f"--{name}")
+    refused(a, out, ["--friction-soft-hard", "0.2"], "--friction-soft-hard", "needs --hard-fraction")
+    check(dry_run_scene(a, "--compaction-friction", "0").get("compaction-friction") == "0.0",
+          "--compaction-friction 0 (frictionless compaction) is accepted")
     refused(a, out, ["--resume", "--force"], "--force")
     refused(a, out, ["--save-compacted", str(a.dir / "c.ckpt"), "--from-compacted", str(a.dir / "c.ckpt")], "--save-compacted")
     check(out.exists() is False, "no refused run created --out")

@@ -76,13 +76,24 @@ inline powdem::CompactionProtocolParameters protocol_parameters(const Scene& s) 
             .tension = {.volume_strain_cap = s.work_of_adhesion > 0 ? 0.03 : 0.003}};  // without adhesion there may be no minimum
 }
 
+// The species table as the compaction (compacting) or the unloading sees it: w or none, the
+// per-pair friction, and during the compaction --compaction-friction on every pair if set.
 template <class T>
-powdem::SpeciesTable<T> species_of(const Scene& s, bool adhesion) {
+powdem::SpeciesTable<T> species_of(const Scene& s, bool adhesion, bool compacting) {
     std::vector<powdem::Material<T>> out;
     for (const auto& m : s.hard_fraction > 0 ? std::vector{s.soft_material(), s.hard_material()} : std::vector{s.soft_material()}) {
         out.push_back({T(m.youngs_modulus), T(m.poisson_ratio), T(m.yield_stress), T(m.mass_density), T(adhesion ? m.work_of_adhesion : 0)});
     }
-    return powdem::SpeciesTable<T>(out);
+    powdem::SpeciesTable<T> table(out);
+    if (s.hard_fraction > 0) {
+        if (s.friction_soft_hard >= 0) table.set_friction(0, 1, T(s.friction_soft_hard));
+        if (s.friction_hard_hard >= 0) table.set_friction(1, 1, T(s.friction_hard_hard));
+    }
+    if (compacting && s.compaction_friction >= 0) {
+        for (std::size_t p = 0; p < table.size(); ++p)
+            for (std::size_t q = p; q < table.size(); ++q) table.set_friction(p, q, T(s.compaction_friction));
+    }
+    return table;
 }
 
 // The simulation runs in Model::scalar_type (--precision); the records and the summary are double.
@@ -93,8 +104,8 @@ public:
     using Sim = powdem::Simulation<Model, powdem::LocalDamping<T>>;
 
     Experiment(const Scene& scene, Model model, std::string law)
-        : s_(scene), model_(std::move(model)), law_(std::move(law)), wet_(species_of<T>(s_, true)),
-          dry_(species_of<T>(s_, s_.adhesion_during_compaction)), protocol_(protocol_parameters(s_), wet_) {
+        : s_(scene), model_(std::move(model)), law_(std::move(law)), wet_(species_of<T>(s_, true, false)),
+          dry_(species_of<T>(s_, s_.adhesion_during_compaction, true)), protocol_(protocol_parameters(s_), wet_) {
         settings_.mass_scaling = T(s_.mass_scaling);
         settings_.time_step_safety = T(s_.time_step_safety);
         settings_.skin_ratio = T(s_.skin);

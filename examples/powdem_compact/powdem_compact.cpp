@@ -123,9 +123,12 @@ void dispatch(const Scene& s) {
         run_with(s, ElasticPlasticAdhesive<float, AdhesionModel::paper>{}, CoulombFriction<float>{float(s.friction)}, name);
         return;
     }
-    if (s.friction > 0) {
-        char name[64];
-        std::snprintf(name, sizeof name, "CoulombFriction (Eq. 14, mu = %g)", s.friction);
+    if (s.any_friction()) {
+        char name[200];
+        std::snprintf(name, sizeof name, "CoulombFriction (Eq. 14, mu = %g%s%s%s)", s.friction,
+                      s.friction_soft_hard >= 0 ? (", soft-hard " + powdem::format_readable(s.friction_soft_hard)).c_str() : "",
+                      s.friction_hard_hard >= 0 ? (", hard-hard " + powdem::format_readable(s.friction_hard_hard)).c_str() : "",
+                      s.compaction_friction >= 0 ? (", " + powdem::format_readable(s.compaction_friction) + " during compaction").c_str() : "");
         dispatch_normal(s, powdem::CoulombFriction<double>{s.friction}, name);
     } else {
         dispatch_normal(s, powdem::NoTangentialForce<double>{}, "no tangential force (mu = 0)");

@@ -50,6 +50,12 @@ struct Scene {
     double hard_fraction = 0;                   // f2, of the solid volume
     double hard_youngs_modulus = 0;             // 0: 10 x youngs_modulus
     double friction = 0.1;
+    // Per-pair friction (SpeciesTable::set_friction) of the composites' unlike and hard pairs; -1: --friction.
+    double friction_soft_hard = -1;
+    double friction_hard_hard = -1;
+    // mu of every pair during the compaction (-1: the pairs' own): 0 compacts frictionless and the
+    // pairs' friction acts from D0 on, as the work of adhesion does (docs/validation.md, the onset study).
+    double compaction_friction = -1;
     // ---- loading and numerics ----------------------------------------------------------------
     double strain_rate = 300;                   // |L| of the slow compaction, unloading (1/s)
     // The compaction's rate: inertial (default) keeps the inertial number at or below inertial_number,
@@ -101,6 +107,10 @@ struct Scene {
     std::string python = "/usr/bin/python3";
     std::string plot_script;
 
+    /// Some contact has friction at some point: the model needs its tangential law.
+    [[nodiscard]] bool any_friction() const {
+        return friction > 0 || friction_soft_hard > 0 || friction_hard_hard > 0 || compaction_friction > 0;
+    }
     [[nodiscard]] double hard_modulus() const { return hard_youngs_modulus > 0 ? hard_youngs_modulus : 10 * youngs_modulus; }
     [[nodiscard]] bool closed_die() const { return experiment == "closed-die"; }
     [[nodiscard]] bool soft_is_elastic() const { return yield_stress == std::numeric_limits<double>::infinity(); }
@@ -143,6 +153,10 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
               "f2: solid volume fraction of hard elastic particles")
         .real("hard-youngs-modulus", s.hard_youngs_modulus, RealRange::closed(0, 1e15), "E of the hard particles, Pa (0: 10 x --youngs-modulus)")
         .real("friction", s.friction, RealRange::closed(0, 10), "Coulomb coefficient mu of every contact (0: no tangential force)")
+        .real("friction-soft-hard", s.friction_soft_hard, RealRange::closed(-1, 10), "mu of soft-hard contacts (-1: --friction)")
+        .real("friction-hard-hard", s.friction_hard_hard, RealRange::closed(-1, 10), "mu of hard-hard contacts (-1: --friction)")
+        .real("compaction-friction", s.compaction_friction, RealRange::closed(-1, 10),
+              "mu of every contact during the compaction, the pairs' own from D0 on (-1: the pairs' own throughout)")
         .real("strain-rate", s.strain_rate, RealRange::closed(1e-6, 1e9),
               "|L_ii| of compaction above --gas-density, unloading and tension, 1/s; the inertial number scales with rate x sqrt(mass scaling)")
         .choice("compaction-control", s.compaction_control, {"inertial", "constant"},
@@ -232,6 +246,16 @@ inline void validate_scene(const Scene& s) {
         fail("--approach-rate = " + powdem::format_readable(s.approach_rate) + " must not be above --strain-rate = " +
              powdem::format_readable(s.strain_rate) + " (the cap of the inertial control)");
     }
+    for (const auto& [name, mu] : {std::pair{"--friction-soft-hard", s.friction_soft_hard}, std::pair{"--friction-hard-hard", s.friction_hard_hard},
+                                   std::pair{"--compaction-friction", s.compaction_friction}}) {
+        if (mu < 0 && mu != -1) {
+            fail(std::string(name) + " = " + powdem::format_readable(mu) + " is outside the allowed range; allowed: -1 (unset) or [0, 10]");
+        }
+    }
+    if (s.hard_fraction == 0 && (s.friction_soft_hard >= 0 || s.friction_hard_hard >= 0)) {
+        fail(std::string("--friction-") + (s.friction_soft_hard >= 0 ? "soft-hard" : "hard-hard") +
+             " sets the friction of pairs with hard particles: it needs --hard-fraction > 0");
+    }
     if (s.stop_after > 0 && s.checkpoint_every == 0) fail("--stop-after needs --checkpoint-every > 0");
     if (s.resume && !s.from_compacted.empty()) fail("--resume and --from-compacted exclude each other");
     if (s.resume && s.force) fail("--resume continues the run in --out and --force replaces it: pass one");
@@ -242,7 +266,7 @@ inline void validate_scene(const Scene& s) {
         // Compile time: float is instantiated for one law of the eight (powdem_compact.cpp).
         const char* why = s.soft_is_elastic()              ? "yield-stress = inf (Hertz alone)"
                           : s.work_of_adhesion == 0        ? "work-of-adhesion = 0 (no adhesion term)"
-                          : s.friction == 0                ? "friction = 0 (no tangential force)"
+                          : !s.any_friction()              ? "friction = 0 (no tangential force)"
                           : s.adhesion_model != "paper"    ? "adhesion-model = displacement-consistent"
                                                            : nullptr;
         if (why) fail(std::string("--precision float is built only for the full law (ElasticPlasticAdhesive<paper> + CoulombFriction); "
@@ -265,7 +289,9 @@ inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
             {"poisson_ratio", s.poisson_ratio},   {"yield_stress", s.yield_stress},
             {"mass_density", s.mass_density},     {"radius", s.radius},
             {"hard_fraction", s.hard_fraction},   {"hard_youngs_modulus", s.hard_modulus()},
-            {"friction", s.friction},             {"strain_rate", s.strain_rate},
+            {"friction", s.friction},             {"friction_soft_hard", s.friction_soft_hard},
+            {"friction_hard_hard", s.friction_hard_hard}, {"compaction_friction", s.compaction_friction},
+            {"strain_rate", s.strain_rate},
             {"gas_rate_factor", s.gas_rate_factor}, {"gas_density", s.gas_density},
             {"compaction_control", s.compaction_control}, {"inertial_number", s.inertial_number},
             {"approach_rate", s.compaction_control == "inertial" ? resolved_approach_rate(s) : 0.0},
@@ -293,7 +319,11 @@ inline nlohmann::ordered_json physics_inputs(const Scene& s) {
 
 // Names the first field where two input records differ.
 inline std::string first_difference(const nlohmann::ordered_json& expected, const nlohmann::ordered_json& found) {
+    // Inputs added after files were written: a file without one was made with its default.
+    static const nlohmann::ordered_json added_later = {{"friction_soft_hard", -1.0}, {"friction_hard_hard", -1.0},
+                                                       {"compaction_friction", -1.0}};
     for (const auto& [key, value] : expected.items()) {
+        if (!found.contains(key) && added_later.contains(key) && added_later[key] == value) continue;
         if (!found.contains(key)) return key + " (missing in the file)";
         if (found[key] != value) return key + " (file: " + found[key].dump() + ", this run: " + value.dump() + ")";
     }

@@ -370,3 +370,56 @@ TEST_CASE("A user's law gets its own lane kernel by specialising lane_kernel; Co
     REQUIRE(open_with_set > 200);
     REQUIRE(never > 100);
 }
+
+TEST_CASE("Coulomb lanes with per-pair friction and stiffness ratios give evaluate() with each lane's pair", "[contact][lanes]") {
+    const CoulombFriction<double> law(0.1, 1.0);
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    const int size = width;
+    std::vector<TangentialSpring<double>> lane_springs(size), scalar_springs(size);
+    std::vector<PairProperties<double>> pairs(size);
+    for (int k = 0; k < size; ++k) {
+        pairs[k] = pair_of(rng);
+        // A third take the law's mu, a third set their own, a third set their own mu and ratio.
+        if (k % 3 >= 1) pairs[k].friction_coefficient = 0.6 * uniform(rng);
+        if (k % 3 == 2) pairs[k].tangential_stiffness_ratio = 0.2 + uniform(rng);
+    }
+    std::size_t sliding_own = 0, sliding_law = 0;
+    for (int step = 0; step < 30; ++step) {
+        Lanes c;
+        c.size = size;
+        std::vector<NormalResponse<double>> normal(size);
+        std::vector<Vector3<double>> normals(size), increment(size);
+        for (int k = 0; k < size; ++k) {
+            c.effective_radius[k] = pairs[k].effective_radius;
+            c.effective_modulus[k] = pairs[k].effective_modulus;
+            c.friction_coefficient[k] = pairs[k].friction_coefficient;
+            c.tangential_stiffness_ratio[k] = pairs[k].tangential_stiffness_ratio;
+            normals[k] = unit(rng);
+            normal[k] = {1e-2 * uniform(rng), 2e-6 * (0.5 + uniform(rng)), NormalState::unloading};
+            increment[k] = (k % 2 == 0 ? 1e-7 : 1e-10) * unit(rng);
+            set_kinematics(c, k, normals[k], increment[k]);
+            c.normal_force[k] = normal[k].force;
+            c.contact_radius[k] = normal[k].contact_radius;
+            c.touching[k] = 1.0;
+        }
+        lane_kernel<CoulombFriction<double>>::evaluate(
+            law, c, [&](int k) -> TangentialSpring<double>& { return lane_springs[static_cast<std::size_t>(k)]; },
+            [&](int k) { return pairs[static_cast<std::size_t>(k)]; });
+        for (int k = 0; k < size; ++k) {
+            const Vector3<double> expected = law.evaluate(normals[k], increment[k], normal[k], pairs[k], scalar_springs[k]);
+            const Vector3<double> got(c.tangential_x[k], c.tangential_y[k], c.tangential_z[k]);
+            INFO("lane " << k << ", step " << step);
+            CHECK((got - expected).norm() == 0.0);  // the same arithmetic with the same mu and ratio: to the bit
+            CHECK((lane_springs[k].vector() - scalar_springs[k].vector()).norm() == 0.0);
+            const double limit = law.sliding_limit(normal[k].force, pairs[k]);
+            if (expected.norm() >= limit * (1 - 1e-12)) {
+                // Sliding at the pair's mu, not the law's.
+                CHECK(expected.norm() == Approx(law.friction_coefficient(pairs[k]) * normal[k].force).epsilon(1e-12));
+                (k % 3 == 0 ? sliding_law : sliding_own) += 1;
+            }
+        }
+    }
+    CHECK(sliding_law > 50);  // both kinds of lane slid, or the check would prove little
+    CHECK(sliding_own > 50);
+}

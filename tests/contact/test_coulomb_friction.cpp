@@ -320,3 +320,32 @@ TEMPLATE_TEST_CASE("CoulombFriction: bad parameters throw invalid_parameter nami
     REQUIRE(frictionless.evaluate(Vector3<T>::UnitZ(), Vector3<T>(T(1e-9), 0, 0), touching(T(5), T(3e-5)), fig3_pair<T>(), spring)
                 .isZero(0));
 }
+
+TEMPLATE_TEST_CASE("CoulombFriction: a pair's own mu and stiffness ratio override the law's", "[contact][friction]", float, double) {
+    using T = TestType;
+    const CoulombFriction<T> law(T(0.1), T(1));
+    PairProperties<T> pair = fig3_pair<T>();
+    const NormalResponse<T> normal = touching(T(2), T(5e-6));
+    const Vector3<T> n = Vector3<T>::UnitX();
+    // Unset (NaN, the default): the law's.
+    CHECK(std::isnan(pair.friction_coefficient));
+    CHECK(law.friction_coefficient(pair) == T(0.1));
+    CHECK(law.stiffness_ratio(pair) == T(1));
+    pair.friction_coefficient = T(0.4);
+    pair.tangential_stiffness_ratio = T(0.5);
+    CHECK(law.friction_coefficient(pair) == T(0.4));
+    CHECK(law.sliding_limit(T(2), pair) == T(0.4) * T(2));
+    CHECK(law.stiffness(normal, pair) == T(0.5) * T(2) * pair.effective_modulus * T(5e-6));
+    // Sticking: k_t at the pair's ratio.
+    TangentialSpring<T> spring;
+    const Vector3<T> small(T(0), T(1e-10), T(0));
+    const Vector3<T> stick = law.evaluate(n, small, normal, pair, spring);
+    CHECK(stick.y() == Approx(-T(0.5) * T(2) * pair.effective_modulus * T(5e-6) * T(1e-10)).epsilon(1e-5));
+    // Sliding: at the pair's mu, 4 times the law's.
+    TangentialSpring<T> slide;
+    const Vector3<T> large(T(0), T(1e-4), T(0));
+    CHECK(law.evaluate(n, large, normal, pair, slide).norm() == Approx(T(0.4) * T(2)).epsilon(1e-5));
+    pair.friction_coefficient = T(0);  // a frictionless pair in a frictional model
+    TangentialSpring<T> none;
+    CHECK(law.evaluate(n, large, normal, pair, none).norm() == T(0));
+}

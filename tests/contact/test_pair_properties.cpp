@@ -217,6 +217,26 @@ TEMPLATE_TEST_CASE("SpeciesTable mixing: hard-hard w = 0, soft-hard = soft w, so
         REQUIRE(table.pair(A, A, r_p, r_q).work_of_adhesion == T(0));
     }
 
+    SECTION("friction and the tangential stiffness ratio: unset (NaN, the law's) until a pair sets them, both orders") {
+        REQUIRE(std::isnan(table.pair(A, B, r_p, r_q).friction_coefficient));
+        REQUIRE(std::isnan(table.pair(A, B, r_p, r_q).tangential_stiffness_ratio));
+        table.set_friction(A, H, T(0.3));
+        table.set_tangential_stiffness_ratio(H, A, T(0.7));
+        REQUIRE(table.pair(A, H, r_p, r_q).friction_coefficient == T(0.3));
+        REQUIRE(table.pair(H, A, r_p, r_q).friction_coefficient == T(0.3));
+        REQUIRE(table.pair(A, H, r_p, r_q).tangential_stiffness_ratio == T(0.7));
+        REQUIRE(std::isnan(table.pair(A, A, r_p, r_q).friction_coefficient));  // others untouched
+        table.set_friction(H, H, T(0));  // a frictionless pair is allowed, hard or soft
+        REQUIRE(table.pair(H, H, r_p, r_q).friction_coefficient == T(0));
+        table.set_friction(A, H, std::numeric_limits<T>::quiet_NaN());  // NaN removes the override
+        REQUIRE(std::isnan(table.pair(H, A, r_p, r_q).friction_coefficient));
+        require_invalid_parameter([&] { table.set_friction(A, B, T(-0.5)); }, "friction_coefficient", "-0.5", "[0, +inf)");
+        require_invalid_parameter([&] { table.set_tangential_stiffness_ratio(A, B, T(0)); }, "tangential_stiffness_ratio", "0",
+                                  "(0, +inf)");
+        require_invalid_parameter([&] { table.set_friction(A, 9, T(0.1)); }, "species", "9", "[0, 3]");
+        REQUIRE(std::isnan(table.pair(A, B, r_p, r_q).friction_coefficient));  // a refused override leaves the table as it was
+    }
+
     SECTION("a hard-hard override may only confirm w = 0") {
         REQUIRE_NOTHROW(table.set_work_of_adhesion(H, G, T(0)));
         require_invalid_parameter([&] { table.set_work_of_adhesion(H, G, T(1)); }, "work_of_adhesion", "1", "[0, 0]");

@@ -45,6 +45,8 @@ enum class TensileSliding : std::uint8_t {
 
 /// Sticking: T = -k_t xi with k_t = stiffness_ratio * 2 E_pq a, a multiple of the elastic normal
 /// stiffness at the current contact radius (2 E_pq a is dN/dh of Hertz and of elastic unloading).
+/// mu and the stiffness ratio are the law's, or the pair's where it sets its own
+/// (PairProperties::friction_coefficient, tangential_stiffness_ratio; SpeciesTable::set_friction).
 /// Sliding (Eq. 14): when |k_t xi| exceeds mu N_limit the force is mu N_limit along -xi, and the
 /// spring is shortened to match, so that |T| never exceeds the Coulomb bound. Each step the spring
 /// is first rotated into the current contact plane (keeping its length), then the tangential part
@@ -62,10 +64,18 @@ public:
           ratio_(require_positive("stiffness_ratio", stiffness_ratio)),
           tensile_(tensile) {}
 
-    /// mu.
+    /// mu: the law's own, for pairs that do not set theirs (PairProperties::friction_coefficient).
     [[nodiscard]] T friction_coefficient() const noexcept { return mu_; }
-    /// k_t / (2 E_pq a).
+    /// k_t / (2 E_pq a): the law's own, for pairs that do not set theirs.
     [[nodiscard]] T stiffness_ratio() const noexcept { return ratio_; }
+    /// The pair's mu if it sets one (SpeciesTable::set_friction), else the law's.
+    [[nodiscard]] T friction_coefficient(const PairProperties<T>& pair) const noexcept {
+        return pair_value_or(pair.friction_coefficient, mu_);
+    }
+    /// The pair's stiffness ratio if it sets one, else the law's.
+    [[nodiscard]] T stiffness_ratio(const PairProperties<T>& pair) const noexcept {
+        return pair_value_or(pair.tangential_stiffness_ratio, ratio_);
+    }
     /// What limits sliding under a tensile normal load.
     [[nodiscard]] TensileSliding tensile_sliding() const noexcept { return tensile_; }
     /// visit(name, value) for mu, the stiffness ratio and the tensile rule (core/parameter_fingerprint.hpp).
@@ -76,15 +86,16 @@ public:
         visit("tensile_sliding", tensile_);
     }
 
-    /// The largest tangential force the contact can carry under normal load N.
-    [[nodiscard]] T sliding_limit(T normal_force) const noexcept {
-        return detail::coulomb::sliding_limit(mu_, tensile_ == TensileSliding::absolute_load, normal_force,
-                                              detail::coulomb::ConditionalSelect{});
+    /// The largest tangential force a contact can carry under normal load N, at the law's own mu.
+    [[nodiscard]] T sliding_limit(T normal_force) const noexcept { return limit_at(mu_, normal_force); }
+    /// The same for a contact of pair, at its mu (friction_coefficient(pair)).
+    [[nodiscard]] T sliding_limit(T normal_force, const PairProperties<T>& pair) const noexcept {
+        return limit_at(friction_coefficient(pair), normal_force);
     }
 
     /// The sticking stiffness k_t = stiffness_ratio 2 E_pq a, for the critical time step.
     [[nodiscard]] T stiffness(const NormalResponse<T>& normal, const PairProperties<T>& pair) const noexcept {
-        return detail::coulomb::sticking_stiffness(ratio_, pair.effective_modulus, normal.contact_radius);
+        return detail::coulomb::sticking_stiffness(stiffness_ratio(pair), pair.effective_modulus, normal.contact_radius);
     }
 
     /// Tangential force on the first particle (Eq. 14); n is the unit normal from the first to the
@@ -105,11 +116,11 @@ public:
         // force loop's cost is in its square roots and divisions.
         const step::PlaneProjection<T> projection = step::project_into_plane(s[0], s[1], s[2], n[0], n[1], n[2]);
         const T factor = step::needs_length_restore(projection) ? std::sqrt(step::restore_factor2(projection)) : T(1);
-        const T k_t = step::sticking_stiffness(ratio_, pair.effective_modulus, normal.contact_radius);
+        const T k_t = step::sticking_stiffness(stiffness_ratio(pair), pair.effective_modulus, normal.contact_radius);
         Vector3<T> force;
         const T magnitude2 = step::load_spring(s[0], s[1], s[2], factor, n[0], n[1], n[2], increment[0], increment[1],
                                                increment[2], k_t, force[0], force[1], force[2]);
-        const T limit = sliding_limit(normal.force);
+        const T limit = sliding_limit(normal.force, pair);
         if (step::is_sliding(magnitude2, limit)) {
             step::slide_to_limit(force[0], force[1], force[2], s[0], s[1], s[2], std::sqrt(magnitude2), limit, k_t);
         }
@@ -117,6 +128,11 @@ public:
     }
 
 private:
+    [[nodiscard]] T limit_at(T mu, T normal_force) const noexcept {
+        return detail::coulomb::sliding_limit(mu, tensile_ == TensileSliding::absolute_load, normal_force,
+                                              detail::coulomb::ConditionalSelect{});
+    }
+
     T mu_;
     T ratio_;
     TensileSliding tensile_;

@@ -18,12 +18,23 @@ struct PairProperties {
     T effective_modulus{};  ///< E_pq, Eq. 2
     T yield_stress = std::numeric_limits<T>::infinity();  ///< Sigma_pq, Eq. 3; +inf: hard-hard
     T work_of_adhesion{};   ///< w of the pair, J/m^2
+    /// mu of the pair, overriding the tangential law's own (SpeciesTable::set_friction); NaN (the
+    /// default): the law's. A per-pair value, as w is, for mixtures whose pairs slide differently.
+    T friction_coefficient = std::numeric_limits<T>::quiet_NaN();
+    /// k_t / (2 E_pq a) of the pair, overriding the tangential law's own; NaN (the default): the law's.
+    T tangential_stiffness_ratio = std::numeric_limits<T>::quiet_NaN();
 
     /// p0 = 3 Sigma_pq, the uniform pressure under a perfectly plastic contact.
     [[nodiscard]] T contact_pressure() const noexcept { return T(3) * yield_stress; }
     /// True for a hard-hard pair (Sigma_pq = +inf): it never yields or adheres.
     [[nodiscard]] bool is_elastic() const noexcept { return yield_stress == std::numeric_limits<T>::infinity(); }
 };
+
+/// `own` where a per-pair value is not set (NaN, the PairProperties default), else the pair's.
+template <Real T>
+[[nodiscard]] constexpr T pair_value_or(T pair_value, T own) noexcept {
+    return pair_value != pair_value ? own : pair_value;  // NaN: not set
+}
 
 /// Eq. 1
 template <Real T>

@@ -20,6 +20,9 @@ namespace powdem {
 ///   - soft-hard: the soft species' w (section 8.3: "soft-hard contacts have the soft-soft w");
 ///   - two different soft species: the geometric mean sqrt(w_p w_q), the usual combining rule for
 ///     dispersion-dominated adhesion. set_work_of_adhesion overrides any pair.
+///
+/// Friction and the tangential stiffness ratio are the tangential law's unless set_friction or
+/// set_tangential_stiffness_ratio gives a pair its own (PairProperties' NaN: not set).
 template <Real T>
 class SpeciesTable {
 public:
@@ -61,8 +64,25 @@ public:
             throw invalid_parameter("powdem: work_of_adhesion = " + detail::format_value(w) +
                                     " for a hard-hard pair is outside the allowed range [0, 0]");
         }
-        pairs_[p * size() + q].work_of_adhesion = w;
-        pairs_[q * size() + p].work_of_adhesion = w;
+        set_both_orders(p, q, &PairProperties<T>::work_of_adhesion, w);
+    }
+
+    /// Overrides mu for the unordered pair (p, q): contacts of that pair slide at mu instead of the
+    /// tangential law's own coefficient (friction_coefficient >= 0; NaN removes the override).
+    void set_friction(std::size_t p, std::size_t q, T friction_coefficient) {
+        require_species(p);
+        require_species(q);
+        if (friction_coefficient == friction_coefficient) require_non_negative("friction_coefficient", friction_coefficient);
+        set_both_orders(p, q, &PairProperties<T>::friction_coefficient, friction_coefficient);
+    }
+
+    /// Overrides the tangential stiffness ratio k_t / (2 E_pq a) for the unordered pair (p, q)
+    /// (stiffness_ratio > 0; NaN removes the override).
+    void set_tangential_stiffness_ratio(std::size_t p, std::size_t q, T stiffness_ratio) {
+        require_species(p);
+        require_species(q);
+        if (stiffness_ratio == stiffness_ratio) require_positive("tangential_stiffness_ratio", stiffness_ratio);
+        set_both_orders(p, q, &PairProperties<T>::tangential_stiffness_ratio, stiffness_ratio);
     }
 
     /// Properties of a contact between a particle of species p (radius r_p) and one of species q.
@@ -88,6 +108,12 @@ private:
         if (p.is_elastic()) return q.work_of_adhesion;
         if (q.is_elastic()) return p.work_of_adhesion;
         return std::sqrt(p.work_of_adhesion * q.work_of_adhesion);
+    }
+
+    // A per-pair value, for (p, q) and (q, p) alike.
+    void set_both_orders(std::size_t p, std::size_t q, T PairProperties<T>::*field, T value) noexcept {
+        pairs_[p * size() + q].*field = value;
+        pairs_[q * size() + p].*field = value;
     }
 
     void require_species(std::size_t s) const {

@@ -46,7 +46,11 @@ enum class ProtocolPhase { gas, compaction, unloading, settle, tension };
 /// number (InertialNumberRate: approach_rate through jamming, up to strain_rate far above it).
 enum class CompactionControl { constant_rate, inertial_number };
 
-/// The protocol's inputs (defaults: the issue's, docs/validation.md).
+/// The protocol's inputs. The defaults are the fast protocol the library's tests use (a constant
+/// rate after a gas phase at 10 x, Eq. 23's second phase slow). docs/validation.md's record uses
+/// the quasi-static one, powdem-compact's defaults: CompactionControl::inertial_number with
+/// I* = 1e-3, an approach rate within the impact bound, gas_rate_factor = 1 and
+/// AxialSecondPhase::capped (docs/theory.md section 8). At the defaults, contacts yield in the gas.
 struct CompactionProtocolParameters {
     CompactionPath path = CompactionPath::isostatic;
     DieUnloading die_unloading = DieUnloading::proportional;

@@ -178,6 +178,10 @@ private:
         if (uniform) {
             s.law.effective_radius.fill(in.uniform.pair().effective_radius);
             s.law.effective_modulus.fill(in.uniform.pair().effective_modulus);
+            if constexpr (Model::has_tangential) {
+                s.law.friction_coefficient.fill(in.uniform.pair().friction_coefficient);
+                s.law.tangential_stiffness_ratio.fill(in.uniform.pair().tangential_stiffness_ratio);
+            }
         }
         for (std::size_t start = begin; start < end; start += lane_width) {
             const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
@@ -254,6 +258,10 @@ private:
                 const PairProperties<T> pair = pair_properties_of(in.species, in.particles, i, j);
                 s.law.effective_radius[k] = pair.effective_radius;
                 s.law.effective_modulus[k] = pair.effective_modulus;
+                if constexpr (Model::has_tangential) {
+                    s.law.friction_coefficient[k] = pair.friction_coefficient;
+                    s.law.tangential_stiffness_ratio[k] = pair.tangential_stiffness_ratio;
+                }
             }
         }
         for (int k = n; k < lane_width; ++k) {

@@ -23,7 +23,8 @@ struct RestoreOptions {
 };
 
 /// "species[k].<field>" for every material, then "species_pair[p][q].work_of_adhesion" for every
-/// p <= q: the w the pair acts with (mixed, or as set_work_of_adhesion overrode it).
+/// p <= q: the w the pair acts with (mixed, or as set_work_of_adhesion overrode it), and its
+/// friction_coefficient and tangential_stiffness_ratio where the table overrides them.
 template <Real T>
 [[nodiscard]] ParameterFingerprint species_fingerprint(const SpeciesTable<T>& species) {
     ParameterFingerprint f;
@@ -39,8 +40,14 @@ template <Real T>
     for (std::size_t p = 0; p < species.size(); ++p) {
         for (std::size_t q = p; q < species.size(); ++q) {
             // The radii do not enter w; 1 and 1 are any valid pair.
-            f.add("species_pair[" + std::to_string(p) + "][" + std::to_string(q) + "].work_of_adhesion",
-                  species.pair(p, q, T(1), T(1)).work_of_adhesion);
+            const PairProperties<T> pair = species.pair(p, q, T(1), T(1));
+            const std::string at = "species_pair[" + std::to_string(p) + "][" + std::to_string(q) + "].";
+            f.add(at + "work_of_adhesion", pair.work_of_adhesion);
+            // The tangential overrides only where set: a table without them keeps its fingerprint.
+            if (pair.friction_coefficient == pair.friction_coefficient) f.add(at + "friction_coefficient", pair.friction_coefficient);
+            if (pair.tangential_stiffness_ratio == pair.tangential_stiffness_ratio) {
+                f.add(at + "tangential_stiffness_ratio", pair.tangential_stiffness_ratio);
+            }
         }
     }
     return f;

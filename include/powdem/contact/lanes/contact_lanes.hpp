@@ -11,6 +11,8 @@
 /// evaluated in lanes; lanes give evaluate()'s results (tests/contact/test_contact_lanes.cpp,
 /// tests/simulation/test_lanes_engine.cpp).
 
+#include <limits>
+
 #include "powdem/contact/lanes/lane_math.hpp"
 #include "powdem/core/types.hpp"
 
@@ -31,6 +33,10 @@ struct ContactLanes {
     Column normal_x, normal_y, normal_z;             ///< unit normal, first to second
     Column increment_x, increment_y, increment_z;    ///< tangential displacement increment of the first
     Column effective_radius, effective_modulus;      ///< r_pq, E_pq (Eq. 1-2)
+    // In, the pair's own tangential parameters (PairProperties): NaN, the default, where the pair
+    // takes the tangential law's (so a caller that does not fill them gets the law's).
+    Column friction_coefficient = not_set();         ///< mu of the pair
+    Column tangential_stiffness_ratio = not_set();   ///< k_t / (2 E_pq a) of the pair
     // In, filled only for a model whose normal law sees the motion (ContactModel::sees_motion).
     Column overlap_rate;                             ///< dh/dt, > 0 approaching
     Column effective_mass;                           ///< m_pq (1 in unused lanes)
@@ -41,6 +47,13 @@ struct ContactLanes {
     Column contact_radius;                           ///< a
     Column touching;                                 ///< 1 where in contact (in_contact(state)), else 0
     Column tangential_x, tangential_y, tangential_z; ///< tangential force on the first particle
+
+private:
+    static Column not_set() noexcept {
+        Column c;
+        c.fill(std::numeric_limits<T>::quiet_NaN());
+        return c;
+    }
 };
 
 }  // namespace powdem

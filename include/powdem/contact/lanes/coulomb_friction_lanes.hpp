@@ -14,7 +14,7 @@ namespace powdem {
 
 /// CoulombFriction in lanes. Its per-lane input beyond the standard columns is the spring,
 /// history(k).elongation, gathered into three columns and written back; pair(k) is not needed
-/// (E_pq is a standard column).
+/// (E_pq and the pair's own mu and stiffness ratio are standard columns).
 template <LaneScalar T>
 struct lane_kernel<CoulombFriction<T>> {
     /// Fills tangential_x/y/z of every lane from the normal columns, advancing the springs of
@@ -25,7 +25,13 @@ struct lane_kernel<CoulombFriction<T>> {
         using Column = typename ContactLanes<T>::Column;
         constexpr int w = ContactLanes<T>::width;
         const bool absolute = law.tensile_sliding() == TensileSliding::absolute_load;
-        const T mu = law.friction_coefficient(), ratio = law.stiffness_ratio();
+        // Each lane's mu and stiffness ratio: the pair's where it sets them (not NaN), else the law's.
+        Column mu, ratio;
+        for (int k = 0; k < w; ++k) {
+            const T m = c.friction_coefficient[k], r = c.tangential_stiffness_ratio[k];
+            mu[k] = lane_select(m != m, law.friction_coefficient(), m);
+            ratio[k] = lane_select(r != r, law.stiffness_ratio(), r);
+        }
         Column sx{}, sy{}, sz{};
         for (int k = 0; k < c.size; ++k) {
             const auto& e = history(k).elongation;
@@ -42,8 +48,8 @@ struct lane_kernel<CoulombFriction<T>> {
         sqrt_lanes<T>(factor);  // sqrt(1) = 1 exactly: as evaluate, which skips it there
         Column magnitude2, k_t, fx, fy, fz, limit;
         for (int k = 0; k < w; ++k) {
-            k_t[k] = step::sticking_stiffness(ratio, c.effective_modulus[k], c.contact_radius[k]);
-            limit[k] = step::sliding_limit(mu, absolute, c.normal_force[k], step::BitSelect{});
+            k_t[k] = step::sticking_stiffness(ratio[k], c.effective_modulus[k], c.contact_radius[k]);
+            limit[k] = step::sliding_limit(mu[k], absolute, c.normal_force[k], step::BitSelect{});
             magnitude2[k] = step::load_spring(sx[k], sy[k], sz[k], factor[k], c.normal_x[k], c.normal_y[k], c.normal_z[k],
                                               c.increment_x[k], c.increment_y[k], c.increment_z[k], k_t[k], fx[k], fy[k],
                                               fz[k]);
