@@ -157,8 +157,8 @@ void restore_like_the_tool(const std::string& bytes) {
     const std::string record = ck.sections.get(resume ? "powdem-compact.scene" : "powdem-compact.compaction");
     (void)powdem_compact::first_difference(inputs, nlohmann::ordered_json::parse(record));
 
-    const auto wet = powdem_compact::species_of<double>(scene, true);
-    const auto dry = powdem_compact::species_of<double>(scene, scene.adhesion_during_compaction);
+    const auto wet = powdem_compact::species_of<double>(scene, true, false);
+    const auto dry = powdem_compact::species_of<double>(scene, scene.adhesion_during_compaction, true);
     powdem::CompactionProtocol<Sim> protocol(powdem_compact::protocol_parameters(scene), wet);
     powdem::StagePosition at;
     read_tool_sections(ck.sections, protocol, at);
