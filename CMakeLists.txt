@@ -1,4 +1,7 @@
-cmake_minimum_required(VERSION 3.25)
+# The library and its package need 3.21 (PROJECT_IS_TOP_LEVEL); powdem's own tests, examples and
+# benchmarks need 3.25 and are off with an older CMake (tests/package/check_cmake_minimum.py checks
+# that no file of the package uses a command newer than the version it declares).
+cmake_minimum_required(VERSION 3.21)
 
 # The version has one home, include/powdem/core/version.hpp, so that code and package agree.
 set(_powdem_version_header "${CMAKE_CURRENT_SOURCE_DIR}/include/powdem/core/version.hpp")
@@ -27,12 +30,20 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # ---------------------------------------------------------------------------------------------
-# Options. Development parts are on for a top-level build and off under add_subdirectory.
-option(POWDEM_BUILD_TESTS "Build the powdem tests" ${PROJECT_IS_TOP_LEVEL})
-option(POWDEM_BUILD_EXAMPLES "Build the powdem examples" ${PROJECT_IS_TOP_LEVEL})
-option(POWDEM_BUILD_BENCHMARKS "Build the powdem benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+# Options. Development parts are on for a top-level build and off under add_subdirectory (and
+# with a CMake older than 3.25, which they need: block(), ctest --test-dir, cmake --fresh).
+set(_powdem_dev_default ${PROJECT_IS_TOP_LEVEL})
+if(PROJECT_IS_TOP_LEVEL AND CMAKE_VERSION VERSION_LESS 3.25)
+  set(_powdem_dev_default OFF)
+  message(STATUS "powdem: CMake ${CMAKE_VERSION} < 3.25: the library and its install rules only (tests, examples and benchmarks need 3.25)")
+endif()
+option(POWDEM_BUILD_TESTS "Build the powdem tests" ${_powdem_dev_default})
+option(POWDEM_BUILD_EXAMPLES "Build the powdem examples" ${_powdem_dev_default})
+option(POWDEM_BUILD_BENCHMARKS "Build the powdem benchmarks (needs Google Benchmark)" ${_powdem_dev_default})
 option(POWDEM_OPENMP "Run the force and integration loops on several threads with OpenMP, if found (results do not depend on the thread count)" ON)
-option(POWDEM_INSTALL "Generate powdem's install rules and package files" ${PROJECT_IS_TOP_LEVEL})
+# On under add_subdirectory/FetchContent too: a consumer that installs and exports a target of its
+# own linking powdem::powdem needs powdem's target in an export set (and its headers installed).
+option(POWDEM_INSTALL "Generate powdem's install rules and package files" ON)
 option(POWDEM_SANITIZE "Build tests/examples/benchmarks with ASan+UBSan (never the installed target)" OFF)
 option(POWDEM_WERROR "Treat warnings as errors in powdem's own tests/examples/benchmarks" OFF)
 # powdem is header-only: the instruction set is its user's choice, never set by the installed
@@ -42,6 +53,12 @@ set(POWDEM_ARCH "native" CACHE STRING
     "-march value (with -ffp-contract=off) for powdem's own tests/examples/benchmarks (empty: the compiler's default, baseline x86-64)")
 option(POWDEM_BUILD_DOCS "Define the `docs` target (Doxygen HTML reference), if Doxygen is found" ${PROJECT_IS_TOP_LEVEL})
 option(POWDEM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; their tests have the label fuzz)" OFF)
+foreach(_powdem_dev_option IN ITEMS POWDEM_BUILD_TESTS POWDEM_BUILD_EXAMPLES POWDEM_BUILD_BENCHMARKS POWDEM_BUILD_FUZZERS)
+  if(${_powdem_dev_option} AND CMAKE_VERSION VERSION_LESS 3.25)
+    message(FATAL_ERROR "powdem: ${_powdem_dev_option}=ON needs CMake 3.25 or newer (this is ${CMAKE_VERSION}); "
+                        "the library alone needs 3.21: set ${_powdem_dev_option}=OFF")
+  endif()
+endforeach()
 option(POWDEM_TEST_STANDALONE_EXAMPLES
        "CTest also builds examples/ standalone against the installed package (label package)" ON)
 
@@ -69,19 +86,29 @@ find_package(Boost 1.74 REQUIRED)
 add_library(powdem INTERFACE)
 add_library(powdem::powdem ALIAS powdem)
 set_target_properties(powdem PROPERTIES EXPORT_NAME powdem)
-target_include_directories(powdem INTERFACE
+# SYSTEM for a consumer under add_subdirectory/FetchContent (as for an installed, imported target):
+# its own -Wconversion -Werror must not fire inside powdem. Not for powdem's own builds, whose
+# warnings are meant to cover its headers.
+if(PROJECT_IS_TOP_LEVEL)
+  set(_powdem_include_kind "")
+else()
+  set(_powdem_include_kind SYSTEM)
+endif()
+target_include_directories(powdem ${_powdem_include_kind} INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(powdem INTERFACE cxx_std_20)
 target_link_libraries(powdem INTERFACE Eigen3::Eigen Boost::headers)
 
 # OpenMP is optional: without it (or with POWDEM_OPENMP=OFF) the same loops run serially and give
-# the same results. The installed config looks for OpenMP again only if this build used it.
+# the same results. Only the build tree links it here; the installed config looks for OpenMP in the
+# consumer's own configuration (QUIET, optional: -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON or
+# POWDEM_OPENMP=OFF there gives a single-threaded build) when this build used it.
 set(POWDEM_USES_OPENMP OFF)
 if(POWDEM_OPENMP)
   find_package(OpenMP COMPONENTS CXX)
   if(OpenMP_CXX_FOUND)
-    target_link_libraries(powdem INTERFACE OpenMP::OpenMP_CXX)
+    target_link_libraries(powdem INTERFACE $<BUILD_INTERFACE:OpenMP::OpenMP_CXX>)
     set(POWDEM_USES_OPENMP ON)
   else()
     message(STATUS "powdem: OpenMP not found, the engine runs on one thread")
