@@ -33,6 +33,13 @@ else()
 endif()
 message(STATUS "powdem: Catch2 ${Catch2_VERSION}, main from ${_powdem_catch_main_kind}")
 
+# The python3 of the script-driven tests (tests/docs, tests/readers, tests/package): Debian's, which
+# sees the python3-* packages, before any other on the PATH.
+find_program(POWDEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT POWDEM_PYTHON3)
+  find_program(POWDEM_PYTHON3 NAMES python3)
+endif()
+
 # ---------------------------------------------------------------------------------------------
 # One executable per test folder.
 set(_powdem_special_test_dirs headers package)
@@ -111,10 +118,6 @@ if(POWDEM_INSTALL)
     set(_expect_openmp no)
   endif()
   # The -march comparison needs a compiler that takes -march=native (GCC, Clang on x86-64).
-  find_program(POWDEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-  if(NOT POWDEM_PYTHON3)
-    find_program(POWDEM_PYTHON3 NAMES python3)
-  endif()
   set(_arch_variants OFF)
   if(POWDEM_PYTHON3 AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     set(_arch_variants ON)

@@ -54,7 +54,7 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
   set(_checker "${CMAKE_CURRENT_SOURCE_DIR}/check_compact.py")
   set(_scratch "${CMAKE_CURRENT_BINARY_DIR}/test-output")
   set(_exe "$<TARGET_FILE:powdem-compact>")
-  foreach(_case IN ITEMS isostatic closed_die_proportional closed_die_non_proportional composite pair_friction cohesionless
+  foreach(_case IN ITEMS isostatic closed_die_proportional closed_die_non_proportional composite pair_friction polydisperse cohesionless
                          elastic resume compacted_reuse threads bad_input sweep float)
     add_test(NAME powdem_compact_${_case}
              COMMAND "${_compact_python}" "${_checker}" ${_case} --exe "${_exe}"

@@ -103,15 +103,24 @@ def check_vtk(out):
     check(len(particles) >= 2 and len(particles) == len(contacts), f"{len(particles)} VTK snapshots of particles and contacts")
     text = particles[-1].read_text().split("\n")
     check(text[0].startswith("# vtk DataFile") and "POINTS 150 double" in text, "particles file: legacy VTK with 150 points")
-    for field in ("SCALARS radius", "SCALARS species", "SCALARS coordination", "VECTORS velocity", "VECTORS force"):
+    for field in ("SCALARS radius", "SCALARS species", "SCALARS coordination", "SCALARS image", "VECTORS velocity",
+                  "VECTORS fluctuating_velocity", "VECTORS force"):
         check(any(line.startswith(field) for line in text), f"particles file has {field}")
     lines = contacts[-1].read_text()
-    check("LINES" in lines and "SCALARS normal_force" in lines and "SCALARS state" in lines, "contacts file: lines with force and state")
+    check("CELL_TYPES" in lines and "SCALARS normal_force" in lines and "SCALARS state" in lines, "contacts file: lines with force and state")
+    # The LAMMPS-style dumps (tests/readers reads one back with ASE): one per VTK snapshot.
+    dumps = sorted((out / "dump").glob("dump_*.lammpstrj"))
+    check(len(dumps) == len(particles), f"{len(dumps)} dump snapshots beside the {len(particles)} VTK ones")
+    if dumps:
+        d = dumps[-1].read_text().split("\n")
+        check(d[2] == "ITEM: NUMBER OF ATOMS" and d[3] == "150", "dump: 150 atoms")
+        check(any(line.startswith("ITEM: ATOMS id type radius mass x y z ix iy iz vx vy vz") for line in d),
+              "dump: ids, positions, image counters and velocities")
 
 
 def case_isostatic(a):
     out = a.dir / "run"
-    run(a.exe, out, "--vtk-every", "10000")
+    run(a.exe, out, "--vtk-every", "10000", "--dump-every", "10000")
     check_vtk(out)
     j = check_files(out, ["pressure_density.png", "onset.png"])
     check("ElasticPlasticAdhesive<paper>" in j["law"] and "CoulombFriction" in j["law"], "the full law was assembled")
@@ -162,6 +171,28 @@ def case_pair_friction(a):
         check(line in scene, f"scene.toml: {line}")
     # (Where it jams is the physics of docs/validation.md, at the quasi-static protocol; this small
     # run's fast gas phase would not show it. The engine's tests check the friction per pair.)
+
+
+def case_polydisperse(a):
+    # --radius-distribution end to end: a log-normal powder (sigma 0.25 of ln r) compacts, unloads and
+    # reports the radii it realised; a bad distribution is refused by name before anything is written.
+    out = a.dir / "run"
+    run(a.exe, out, "--radius-distribution", "lognormal:0.25", "--no-plot")
+    j = check_files(out, [])
+    r = j["radii"]
+    radius = j["inputs"]["radius"]
+    check(j["inputs"]["radius_distribution"] == "lognormal:0.25" and r["distribution"] == "lognormal:0.25",
+          "the distribution is recorded in the inputs and beside the realised radii")
+    # Truncated at 3 sigma: every radius within R e^(+-0.75); 150 draws of ln r: the median within
+    # 0.1 of R in ln (4 standard errors of the median, 1.25 sigma / sqrt(150) = 0.026).
+    check(radius * math.exp(-0.75) * (1 - 1e-12) <= r["min"] < r["max"] <= radius * math.exp(0.75) * (1 + 1e-12),
+          f"radii in [R e^-0.75, R e^0.75]: [{r['min']:.4g}, {r['max']:.4g}]")
+    check(abs(math.log(r["r50"] / radius)) < 0.1, f"the realised median {r['r50']:.4g} is near R = {radius:.4g}")
+    check(0.18 < r["standard_deviation"] / r["mean"] < 0.32, f"the spread is sigma ~ 0.25: {r['standard_deviation'] / r['mean']:.3f}")
+    check(r["r50_volume"] > r["r50"], "the volume median lies above the number median")
+    check_unloading_physics(j)
+    run(a.exe, a.dir / "bad", "--radius-distribution", "lognormal:3", expect=2)
+    check(not (a.dir / "bad").exists(), "a refused distribution writes nothing")
 
 
 def case_cohesionless(a):
@@ -330,6 +361,7 @@ def main():
     cases = {"isostatic": case_isostatic, "closed_die_proportional": lambda a: case_closed_die(a, "proportional"),
              "closed_die_non_proportional": lambda a: case_closed_die(a, "non-proportional"), "composite": case_composite,
              "pair_friction": case_pair_friction,
+             "polydisperse": case_polydisperse,
              "cohesionless": case_cohesionless, "elastic": case_elastic, "resume": case_resume,
              "compacted_reuse": case_compacted_reuse, "threads": case_threads, "bad_input": case_bad_input, "sweep": case_sweep,
              "float": case_float}

@@ -74,7 +74,7 @@ def case_values(a):
     for options, name in [(["--seed", "-1"], "--seed"), (["--checkpoint-every", "-1"], "--checkpoint-every"),
                           (["--particles", "1e3"], "--particles"), (["--particles", "99999999999999999999999"], "--particles"),
                           (["--max-steps", "0"], "--max-steps"), (["--threads", "-1"], "--threads"),
-                          (["--vtk-every", "1.5"], "--vtk-every"), (["--friction", "inf"], "--friction"),
+                          (["--vtk-every", "1.5"], "--vtk-every"), (["--dump-every", "-3"], "--dump-every"), (["--friction", "inf"], "--friction"),
                           (["--radius", "1e308"], "--radius"), (["--friction", "0x1p-3"], "--friction")]:
         refused(a, out, options, name)
     check(dry_run_scene(a, "--particles", "040").get("particles") == "40", "--particles 040 is forty, not octal 32")

@@ -33,6 +33,7 @@
 #include "powdem/integrate/damping.hpp"
 #include "powdem/io/checkpoint.hpp"
 #include "powdem/io/history_csv.hpp"
+#include "powdem/io/lammps_dump.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 #include "powdem/packing/random_packing.hpp"
 #include "powdem/simulation/simulation.hpp"
@@ -168,7 +169,7 @@ private:
         powdem::PackingRequest<double> request;
         request.particles = s_.particles;
         request.relative_density = s_.initial_density;
-        request.radii = powdem::RadiusDistribution<double>::monosize(s_.radius);
+        request.radii = radius_distribution_of(s_);
         request.seed = s_.seed;
         if (s_.hard_fraction > 0) request.species_volume_fractions = {1 - s_.hard_fraction, s_.hard_fraction};
         request.attempts_per_particle = 10'000'000;  // near the RSA limit; 1e7 never failed in 20 seeds at D = 0.35
@@ -245,6 +246,7 @@ public:
         } else if (ev.kind == powdem::StageEventKind::stepped) {
             const std::uint64_t step = sim.step_count();
             if (s_.vtk_every > 0 && step % s_.vtk_every == 0) powdem::write_vtk_snapshot(out_ / "vtk", sim, "powdem-compact");
+            if (s_.dump_every > 0 && step % s_.dump_every == 0) powdem::write_lammps_dump_snapshot(out_ / "dump", sim);
             progress(sim, false);
             if (!ev.criterion_met && s_.checkpoint_every > 0 && step % s_.checkpoint_every == 0) {
                 return s_.stop_after > 0 && step >= s_.stop_after ? powdem::HookReply::checkpoint_and_stop : powdem::HookReply::checkpoint;

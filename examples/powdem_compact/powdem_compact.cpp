@@ -67,7 +67,7 @@ void run_with(const Scene& s, Normal normal, Tangential tangential, const std::s
                                                  .claim = s.resume  ? powdem::FolderClaim::resume
                                                           : s.force ? powdem::FolderClaim::replace
                                                                     : powdem::FolderClaim::fresh,
-                                                 .run_files = run_files, .run_folders = {"vtk"}});
+                                                 .run_files = run_files, .run_folders = {"vtk", "dump"}});
     };
     if (!s.save_compacted.empty()) powdem::require_writable_destination(s.save_compacted, "--save-compacted");
     std::optional<powdem::OutputFolder> folder;

@@ -15,6 +15,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,7 @@
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/core/error.hpp"
+#include "powdem/packing/radius_distribution.hpp"
 #include "powdem/tools/parameter_table.hpp"
 #include "powdem/tools/strict_number.hpp"
 
@@ -45,6 +47,7 @@ struct Scene {
     double yield_stress = 400e6;                // +inf (inf): elastic soft particles, Hertz alone
     double mass_density = 7800;
     double radius = 150e-6;
+    std::string radius_distribution = "monosize";  // radii as multiples of radius (radius_distribution_of)
     double work_of_adhesion = 0.5;
     // ---- hard (elastic) particles (composites) -------------------------------------------------
     double hard_fraction = 0;                   // f2, of the solid volume
@@ -99,6 +102,7 @@ struct Scene {
     std::string save_compacted;                 // write the state at D0 here (sweeps reuse it)
     std::string from_compacted;                 // start from such a state: unloading with this scene's w
     std::uint64_t vtk_every = 0;
+    std::uint64_t dump_every = 0;               // LAMMPS-style dump (OVITO) every N steps; 0: off
     std::uint64_t observe_every = 0;            // steps between history rows; 0: per stage defaults
     bool force = false;                         // replace the run in --out
     bool dry_run = false;                       // check and print the resolved scene only
@@ -147,7 +151,10 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
         .real("poisson-ratio", s.poisson_ratio, RealRange::closed(0, 0.4999), "nu of all particles")
         .real("yield-stress", s.yield_stress, RealRange::closed(1, inf), "Sigma of the soft particles, Pa (inf: elastic, Hertz alone)")
         .real("mass-density", s.mass_density, RealRange::closed(1e-3, 1e6), "rho of all particles, kg/m^3")
-        .real("radius", s.radius, RealRange::closed(1e-9, 1), "particle radius R, m (monosize)")
+        .real("radius", s.radius, RealRange::closed(1e-9, 1), "particle radius R, m (polydisperse: the reference, median radius)")
+        .text("radius-distribution", s.radius_distribution,
+              "radii in multiples of --radius: monosize | uniform:LO,HI | lognormal:SIGMA (median R, ln r of standard deviation "
+              "SIGMA in (0, 1], truncated at 3 SIGMA) | list:F1,F2,... (repeated in order)")
         .real("work-of-adhesion", s.work_of_adhesion, RealRange::closed(0, 1e4), "w of soft-soft and soft-hard contacts, J/m^2 (0: no adhesion)")
         .real("hard-fraction", s.hard_fraction, {0, 1, powdem::Bound::closed, powdem::Bound::open},
               "f2: solid volume fraction of hard elastic particles")
@@ -194,6 +201,8 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
         .text("save-compacted", s.save_compacted, "write the compacted state at D0 to this file (sweeps)")
         .text("from-compacted", s.from_compacted, "skip the compaction: start unloading from a --save-compacted file of the same scene (any w)")
         .integer("vtk-every", s.vtk_every, std::uint64_t{0}, steps_cap, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)")
+        .integer("dump-every", s.dump_every, std::uint64_t{0}, steps_cap,
+                 "write <out>/dump/dump_*.lammpstrj (LAMMPS text dump with image counters, for OVITO) every N steps (0: off)")
         .integer("observe-every", s.observe_every, std::uint64_t{0}, steps_cap, "steps between history rows (0: 500 gas, 200 compaction, 20 after)")
         .flag("quiet", s.quiet, "no progress lines on stderr")
         .flag("no-plot", s.no_plot, "do not run the plot script")
@@ -222,6 +231,46 @@ inline double approach_rate_bound(const Scene& s) { return 0.025 * yield_impact_
 // The approach rate the run uses: the scene's, or with 0 the smaller of strain_rate / 10 and the bound.
 inline double resolved_approach_rate(const Scene& s) {
     return s.approach_rate > 0 ? s.approach_rate : std::min(s.strain_rate / 10, approach_rate_bound(s));
+}
+
+// The radius distribution --radius-distribution names, scaled by --radius. Throws
+// powdem::invalid_parameter naming the option, the text and the allowed forms.
+inline powdem::RadiusDistribution<double> radius_distribution_of(const Scene& s) {
+    const std::string& text = s.radius_distribution;
+    const auto bad = [&](const std::string& why) {
+        return powdem::invalid_parameter("--radius-distribution = '" + text + "': " + why +
+                                         "; allowed: monosize, uniform:LO,HI, lognormal:SIGMA, list:F1,F2,... (multiples of --radius)");
+    };
+    const auto colon = text.find(':');
+    const std::string kind = text.substr(0, colon);
+    std::vector<double> args;
+    if (colon != std::string::npos) {
+        std::string rest = text.substr(colon + 1);
+        if (rest.empty()) throw bad("no numbers after ':'");
+        for (std::size_t start = 0;;) {
+            const std::size_t comma = rest.find(',', start);
+            const std::string item = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+            args.push_back(powdem::parse_real(powdem::detail::trim_blanks(item), "--radius-distribution", powdem::RealRange::closed(1e-3, 1e3)));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+    }
+    const double r = s.radius;
+    if (kind == "monosize" && args.empty()) return powdem::RadiusDistribution<double>::monosize(r);
+    if (kind == "uniform" && args.size() == 2) {
+        if (!(args[0] <= args[1])) throw bad("LO must not be above HI");
+        return powdem::RadiusDistribution<double>::uniform(args[0] * r, args[1] * r);
+    }
+    if (kind == "lognormal" && args.size() == 1) {
+        if (!(args[0] > 0 && args[0] <= 1)) throw bad("SIGMA must be in (0, 1]");
+        return powdem::RadiusDistribution<double>::log_normal(r, args[0]);
+    }
+    if (kind == "list" && !args.empty()) {
+        for (double& f : args) f *= r;
+        return powdem::RadiusDistribution<double>::list(args);
+    }
+    throw bad(kind == "monosize" || kind == "uniform" || kind == "lognormal" || kind == "list" ? "wrong count of numbers"
+                                                                                             : "unknown distribution '" + kind + "'");
 }
 
 // Checks what single-option ranges cannot: combinations. Throws powdem::invalid_parameter.
@@ -256,6 +305,7 @@ inline void validate_scene(const Scene& s) {
         fail(std::string("--friction-") + (s.friction_soft_hard >= 0 ? "soft-hard" : "hard-hard") +
              " sets the friction of pairs with hard particles: it needs --hard-fraction > 0");
     }
+    (void)radius_distribution_of(s);
     if (s.stop_after > 0 && s.checkpoint_every == 0) fail("--stop-after needs --checkpoint-every > 0");
     if (s.resume && !s.from_compacted.empty()) fail("--resume and --from-compacted exclude each other");
     if (s.resume && s.force) fail("--resume continues the run in --out and --force replaces it: pass one");
@@ -287,7 +337,7 @@ inline nlohmann::ordered_json compaction_inputs(const Scene& s) {
             {"initial_density", s.initial_density}, {"relative_density", s.relative_density},
             {"seed", s.seed},                     {"youngs_modulus", s.youngs_modulus},
             {"poisson_ratio", s.poisson_ratio},   {"yield_stress", s.yield_stress},
-            {"mass_density", s.mass_density},     {"radius", s.radius},
+            {"mass_density", s.mass_density},     {"radius", s.radius}, {"radius_distribution", s.radius_distribution},
             {"hard_fraction", s.hard_fraction},   {"hard_youngs_modulus", s.hard_modulus()},
             {"friction", s.friction},             {"friction_soft_hard", s.friction_soft_hard},
             {"friction_hard_hard", s.friction_hard_hard}, {"compaction_friction", s.compaction_friction},
@@ -321,7 +371,7 @@ inline nlohmann::ordered_json physics_inputs(const Scene& s) {
 inline std::string first_difference(const nlohmann::ordered_json& expected, const nlohmann::ordered_json& found) {
     // Inputs added after files were written: a file without one was made with its default.
     static const nlohmann::ordered_json added_later = {{"friction_soft_hard", -1.0}, {"friction_hard_hard", -1.0},
-                                                       {"compaction_friction", -1.0}};
+                                                       {"compaction_friction", -1.0}, {"radius_distribution", "monosize"}};
     for (const auto& [key, value] : expected.items()) {
         if (!found.contains(key) && added_later.contains(key) && added_later[key] == value) continue;
         if (!found.contains(key)) return key + " (missing in the file)";

@@ -102,6 +102,13 @@ void Experiment<Model>::finish() {
                                                 {"d_start", r.d_start}, {"d_end", r.d_end}, {"p_end", r.p_end}, {"z_end", r.z_end},
                                                 {"wall", r.wall}}));
     }
+    {  // the radii the packing realised (--radius-distribution)
+        std::vector<double> radii(sim_->particles().radius.begin(), sim_->particles().radius.end());
+        const auto r = powdem::radius_statistics(std::move(radii));
+        j["radii"] = {{"distribution", s_.radius_distribution}, {"min", r.min}, {"max", r.max}, {"mean", r.mean},
+                      {"standard_deviation", r.standard_deviation}, {"r10", r.r10}, {"r50", r.r50}, {"r90", r.r90},
+                      {"r50_volume", r.r50_volume}};
+    }
     j["inputs"] = physics_inputs(s_);
     const double us = wall * 1e6 / (double(std::max<std::uint64_t>(steps, 1)) * double(s_.particles));
     j["performance"] = {{"wall_time", wall}, {"steps", steps}, {"us_per_particle_step", us}, {"threads", s_.threads}, {"precision", s_.precision}};

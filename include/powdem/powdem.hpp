@@ -70,12 +70,14 @@
 #include "powdem/control/tapered_rate.hpp"
 #include "powdem/control/tensile_failure.hpp"
 
+#include "powdem/packing/radius_distribution.hpp"
 #include "powdem/packing/random_packing.hpp"
 
 #include "powdem/io/atomic_file.hpp"
 #include "powdem/io/checkpoint.hpp"
 #include "powdem/io/checkpoint_sections.hpp"
 #include "powdem/io/history_csv.hpp"
+#include "powdem/io/lammps_dump.hpp"
 #include "powdem/io/output_folder.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 

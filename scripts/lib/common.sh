@@ -12,6 +12,7 @@ POWDEM_APT_PACKAGES=(
   libeigen3-dev libboost-dev
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
   python3-matplotlib parallel
+  python3-ase python3-meshio  # real readers of the LAMMPS dump and VTK files in the io tests
   doxygen   # the HTML reference: the `docs` target and its test powdem.docs
   libtomlplusplus-dev  # toml++ 3.3: the tools' scene files
   # The fuzz stage (fuzz/, POWDEM_BUILD_FUZZERS): clang and the libFuzzer runtime behind

@@ -8,10 +8,6 @@
 #                          Doxygen can no longer parse cannot pass silently. Registered only where
 #                          the target exists (Doxygen found, POWDEM_BUILD_DOCS).
 
-find_program(POWDEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT POWDEM_PYTHON3)
-  find_program(POWDEM_PYTHON3 NAMES python3)
-endif()
 if(POWDEM_PYTHON3)
   add_test(NAME powdem.docs.citations
            COMMAND "${POWDEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/check_citations.py" "${PROJECT_SOURCE_DIR}")

@@ -105,7 +105,7 @@ def folder_problems(out, reference):
     problems = []
     names = sorted(os.listdir(out)) if out.is_dir() else []
     for name in names:
-        if name not in RUN_FILES and name != LOCK_FILE and not is_temporary(name) and name != "vtk":
+        if name not in RUN_FILES and name != LOCK_FILE and not is_temporary(name) and name not in ("vtk", "dump"):
             problems.append(f"unexpected file {name}")
         if name in RUN_FILES and (out / name).stat().st_size == 0:
             problems.append(f"{name} has 0 bytes")

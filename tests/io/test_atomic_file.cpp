@@ -47,7 +47,9 @@ struct ParticlesOnly {
     Particles<double> p;
     std::uint64_t steps = 42;
     const Particles<double>& particles() const { return p; }
+    Matrix3<double> l = Matrix3<double>::Zero();
     std::uint64_t step_count() const { return steps; }
+    const Matrix3<double>& velocity_gradient() const { return l; }
     template <class F>
     void for_each_contact(F&&) const {}
 };
@@ -247,10 +249,10 @@ TEST_CASE("A VTK snapshot is written through the atomic writer", "[io][atomic_fi
     const auto particles = dir.path / "vtk" / "particles_000000000042.vtk";
     const std::string first = contents(particles);
     INFO(first);
-    REQUIRE(first.rfind("# vtk DataFile Version 3.0\ntest step 42\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n"
+    REQUIRE(first.rfind("# vtk DataFile Version 3.0\ntest step 42\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 double\n"
                         "0.1 0.2 0.3\n0.333333333 0.666666667 1e-07\n",
                         0) == 0);
-    REQUIRE(contents(dir.path / "vtk" / "contacts_000000000042.vtk").find("POINTS 0 double\nLINES 0 0\n") !=
+    REQUIRE(contents(dir.path / "vtk" / "contacts_000000000042.vtk").find("POINTS 0 double\nCELLS 0 0\nCELL_TYPES 0\n") !=
             std::string::npos);
     // Past the file size limit, the previous snapshot stays whole.
     ParticlesOnly more = sim;

@@ -119,6 +119,7 @@ void require_same_state(const St& a, const St& b) {
     REQUIRE(same_bits(a.particles.radius, b.particles.radius));
     REQUIRE(same_bits(a.particles.mass, b.particles.mass));
     REQUIRE(a.particles.species == b.particles.species);
+    REQUIRE(a.particles.image == b.particles.image);
     REQUIRE(same_bits(a.particles.angular_velocity, b.particles.angular_velocity));
     REQUIRE(same_bits(a.particles.torque, b.particles.torque));
     REQUIRE(same_bits_matrix(a.cell_matrix, b.cell_matrix));
@@ -392,8 +393,10 @@ TEST_CASE("A checkpoint round-trips a hand-made state exactly, values of every k
     s.histories[1].normal.max_indentation = 1e-6;
     s.histories[1].normal.state = NormalState::plastic;
     s.histories[1].tangential.elongation = {1e-9, -2e-9, 0.0};
+    s.particles.image[0] = Eigen::Vector3i(-7, 0, 2147483647);  // image counters, the 32-bit extreme included
     const Checkpoint<State> back = decode(encode(s));
     require_same_state(back.state, s);
+    REQUIRE(back.state.particles.image == s.particles.image);
     REQUIRE(back.sections.size() == 0);
 
     // With rotations the angular velocities and torques come back too.
@@ -463,10 +466,10 @@ TEST_CASE("Damaged, truncated and foreign checkpoints are refused with the reaso
 
     SECTION("another format version is named") {
         std::string future = good;
-        const std::uint32_t version = 3;
+        const std::uint32_t version = 4;
         std::memcpy(future.data() + 17, &version, 4);
         reseal(future);
-        REQUIRE_THROWS_WITH(decode(future), Catch::Contains("format version 3") && Catch::Contains("reads version 2") &&
+        REQUIRE_THROWS_WITH(decode(future), Catch::Contains("format version 4") && Catch::Contains("reads versions 2 to 3") &&
                                                 Catch::Contains("newer powdem"));
         // Version 1 files (before the parameter fingerprint) are named as such.
         std::string old = good;
@@ -474,8 +477,35 @@ TEST_CASE("Damaged, truncated and foreign checkpoints are refused with the reaso
         std::memcpy(old.data() + 17, &one, 4);
         reseal(old);
         REQUIRE_THROWS_AS(decode(old), checkpoint_error);
-        REQUIRE_THROWS_WITH(decode(old), Catch::Contains("format version 1") && Catch::Contains("reads version 2") &&
+        REQUIRE_THROWS_WITH(decode(old), Catch::Contains("format version 1") && Catch::Contains("reads versions 2 to 3") &&
                                              Catch::Contains("predates the parameter fingerprint"));
+    }
+
+    SECTION("a version-2 file (before the image counters) is read with zero counters") {
+        // Version 3 less its image block is version 2: the block follows the species, after the
+        // four counts (particles, rotating, pairs, sections) and n x (9 + 2) scalars + n u32.
+        auto with_images = tiny_state<double, State>();
+        with_images.particles.image[1] = Eigen::Vector3i(3, -2, 1);
+        std::string v2 = encode(with_images);
+        std::uint64_t n;
+        const std::size_t counts = particle_count_offset(v2);
+        std::memcpy(&n, v2.data() + counts, 8);
+        const std::size_t images_at = counts + 4 * 8 + n * (11 * sizeof(double) + 4);
+        v2.erase(images_at, n * 12);
+        const std::uint32_t two = 2;
+        std::memcpy(v2.data() + 17, &two, 4);
+        const std::uint64_t total = v2.size();
+        std::memcpy(v2.data() + 25, &total, 8);
+        std::memcpy(v2.data() + v2.size() - 16, &total, 8);
+        reseal(v2);
+        const Checkpoint<State> back = decode(v2);
+        REQUIRE(back.state.particles.image == std::vector<Eigen::Vector3i>(n, Eigen::Vector3i::Zero()));
+        REQUIRE(back.state.particles.position == with_images.particles.position);
+        REQUIRE(back.state.step == with_images.step);
+        // The same bytes as version 3 are short of the image block: refused, not misread.
+        std::memcpy(v2.data() + 17, &good[17], 4);
+        reseal(v2);
+        REQUIRE_THROWS_AS(decode(v2), checkpoint_error);
     }
 
     SECTION("a float checkpoint is not loaded as double, nor one model as another") {

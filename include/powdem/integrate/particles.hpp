@@ -25,6 +25,10 @@ struct Particles {
     std::vector<T> radius;             ///< m
     std::vector<T> mass;               ///< kg, scaled
     std::vector<std::uint32_t> species;  ///< index into the species table
+    /// Image counters: the lattice translations wrapping has removed, so that the unwrapped
+    /// position is position[i] + H image[i] with H the current cell matrix (LAMMPS's image flags
+    /// ix, iy, iz). They never enter the dynamics.
+    std::vector<Eigen::Vector3i> image;
     /// Rotational state, sized only when a simulation integrates rotations (empty otherwise, so a
     /// scene without rotation stores nothing for it): rad/s.
     std::vector<Vector3<T>> angular_velocity;
@@ -41,6 +45,7 @@ struct Particles {
         radius.reserve(n);
         mass.reserve(n);
         species.reserve(n);
+        image.reserve(n);
     }
 
     /// Adds a sphere at rest. Radius and mass are validated here, once, not in force loops.
@@ -52,6 +57,7 @@ struct Particles {
         radius.push_back(require_positive("radius", r));
         mass.push_back(require_positive("mass", m));
         species.push_back(s);
+        image.push_back(Eigen::Vector3i::Zero());
     }
 
     /// Sum of the sphere volumes (m^3).

@@ -22,7 +22,8 @@
 //     controller.axial_phase = ck.sections.get_value<bool>("unloading.axial_phase");
 //     ck.sections.get_streamed("rng", rng);
 //
-// Format, version 2 (version 1 had no parameter block). Integers are fixed width, everything in
+// Format, version 3 (version 2 had no image counters, and is read with them zero; version 1 had
+// no parameter block). Integers are fixed width, everything in
 // the writer's byte order (recorded, and a reader of the other order refuses the file rather
 // than converting).
 //   prelude, the same in every version (33 bytes):
@@ -42,7 +43,8 @@
 //     u64 particle count n, u64 rotating particle count r (0 or n), u64 pair count m,
 //     u64 section count s
 //   body:
-//     n x 3 scalars positions, velocities, forces; n scalars radii, masses; n u32 species
+//     n x 3 scalars positions, velocities, forces; n scalars radii, masses; n u32 species;
+//     n x 3 i32 image counters (from version 3)
 //     r x 3 scalars angular velocities, torques
 //     9 scalars cell matrix, 9 velocity gradient (column major, Eigen's storage order)
 //     u64 step; scalars time, dt, external work, initial kinetic energy
@@ -76,6 +78,7 @@
 // count and the contact list match.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -109,8 +112,10 @@
 namespace powdem {
 
 inline constexpr std::string_view checkpoint_magic = "powdem checkpoint";
-/// The format written; version 1 (before the parameter fingerprint) is refused by name.
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+/// The format written; version 2 (before the image counters) is read with zero counters, version 1
+/// (before the parameter fingerprint) is refused by name.
+inline constexpr std::uint32_t checkpoint_format_version = 3;
+inline constexpr std::uint32_t oldest_readable_checkpoint_version = 2;
 
 // CheckpointSections: io/checkpoint_sections.hpp.
 
@@ -175,7 +180,7 @@ static_assert(sizeof(IndexPair) == 8 && std::is_trivially_copyable_v<IndexPair>)
 // Every array of Particles is written; a member added there must be added here too (and the
 // format version raised), or a restart would silently lose it.
 template <Real T>
-inline constexpr bool particles_layout_known = sizeof(Particles<T>) == 8 * sizeof(std::vector<T>);
+inline constexpr bool particles_layout_known = sizeof(Particles<T>) == 9 * sizeof(std::vector<T>);
 
 // Layout flags of the header: which optional blocks the body holds.
 inline constexpr std::uint32_t has_force_results = 1u;
@@ -194,12 +199,14 @@ std::string encode_checkpoint(const State& s, const CheckpointSections& sections
     const std::size_t n = p.size();
     const std::size_t r = p.angular_velocity.size();
     if (p.velocity.size() != n || p.force.size() != n || p.radius.size() != n || p.mass.size() != n ||
-        p.species.size() != n || p.torque.size() != r || (r != 0 && r != n)) {
+        p.species.size() != n || (!p.image.empty() && p.image.size() != n) || p.torque.size() != r ||
+        (r != 0 && r != n)) {
         throw invalid_parameter("powdem: write_checkpoint: the particle arrays differ in length (positions " +
                                 std::to_string(n) + ", velocities " + std::to_string(p.velocity.size()) + ", forces " +
                                 std::to_string(p.force.size()) + ", radii " + std::to_string(p.radius.size()) +
                                 ", masses " + std::to_string(p.mass.size()) + ", species " +
-                                std::to_string(p.species.size()) + ", angular velocities " + std::to_string(r) +
+                                std::to_string(p.species.size()) + ", image counters " +
+                                std::to_string(p.image.size()) + ", angular velocities " + std::to_string(r) +
                                 ", torques " + std::to_string(p.torque.size()) + ")");
     }
     if (n > max_particles) {
@@ -243,6 +250,11 @@ std::string encode_checkpoint(const State& s, const CheckpointSections& sections
     w.array(p.radius.data(), n);
     w.array(p.mass.data(), n);
     w.array(p.species.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {  // a state without counters (built by hand) has them zero
+        const Eigen::Vector3i image = p.image.empty() ? Eigen::Vector3i::Zero() : p.image[i];
+        const std::array<std::int32_t, 3> counters{image[0], image[1], image[2]};
+        w.array(counters.data(), 3);
+    }
     for (const auto* field : {&p.angular_velocity, &p.torque}) {
         for (const Vector3<T>& v : *field) w.array(v.data(), 3);
     }
@@ -379,8 +391,9 @@ Checkpoint<State> decode_checkpoint(std::string_view bytes, std::string_view con
     static_assert(particles_layout_known<T>, "io/checkpoint.hpp: Particles has an array the checkpoint does not read");
 
     const auto version = load_at<std::uint32_t>(bytes, 17);
-    if (version != checkpoint_format_version) {
-        reject(context, "checkpoint format version " + std::to_string(version) + ", this build of powdem reads version " +
+    if (version < oldest_readable_checkpoint_version || version > checkpoint_format_version) {
+        reject(context, "checkpoint format version " + std::to_string(version) + ", this build of powdem reads versions " +
+                            std::to_string(oldest_readable_checkpoint_version) + " to " +
                             std::to_string(checkpoint_format_version) +
                             (version > checkpoint_format_version ? " (written by a newer powdem)"
                              : version == 1 ? " (version 1 predates the parameter fingerprint: write the checkpoint again)"
@@ -429,7 +442,9 @@ Checkpoint<State> decode_checkpoint(std::string_view bytes, std::string_view con
                             " them");
     }
 
-    const std::size_t per_particle = 3 * 3 * sizeof(T) + 2 * sizeof(T) + sizeof(std::uint32_t);
+    const bool has_images = version >= 3;
+    const std::size_t per_particle =
+        3 * 3 * sizeof(T) + 2 * sizeof(T) + sizeof(std::uint32_t) + (has_images ? 3 * sizeof(std::int32_t) : 0);
     const std::size_t n = r.count("particle count", per_particle, max_particles);
     const std::size_t rotating = r.count("rotating particle count", 2 * 3 * sizeof(T), max_particles);
     if (rotating != 0 && rotating != n) {
@@ -455,6 +470,14 @@ Checkpoint<State> decode_checkpoint(std::string_view bytes, std::string_view con
     r.array(p.radius.data(), n, "radii");
     r.array(p.mass.data(), n, "masses");
     r.array(p.species.data(), n, "species");
+    p.image.assign(n, Eigen::Vector3i::Zero());
+    if (has_images) {
+        for (Eigen::Vector3i& image : p.image) {
+            std::array<std::int32_t, 3> counters{};
+            r.array(counters.data(), 3, "image counters");
+            image = Eigen::Vector3i(counters[0], counters[1], counters[2]);
+        }
+    }
     p.angular_velocity.resize(rotating);
     p.torque.resize(rotating);
     for (auto [field, what] : {std::pair{&p.angular_velocity, "angular velocities"}, {&p.torque, "torques"}}) {

@@ -1,12 +1,14 @@
 #pragma once
 /// \file
-/// ParaView snapshots: legacy-format ASCII VTK POLYDATA, two files per snapshot.
-//   particles_<step>.vtk: one vertex per particle; point data radius, species, velocity
-//                         (fluctuation about the affine field), coordination, force.
-//   contacts_<step>.vtk:  one line per touching contact from the first centre to the minimum image
+/// ParaView snapshots: legacy-format ASCII VTK UNSTRUCTURED_GRID, two files per snapshot.
+//   particles_<step>.vtk: one vertex cell per particle; point data radius, species, coordination,
+//                         velocity (the full velocity, fluctuation + L x), fluctuating_velocity
+//                         (about the affine field of the deforming cell), force.
+//   contacts_<step>.vtk:  one line cell per touching contact from the first centre to the minimum image
 //                         of the second (so lines across the periodic boundary stay short);
 //                         cell data normal_force (N, tensile negative) and state (NormalState).
-// The legacy format is three sections of plain numbers; no VTK library is needed to write it.
+// The legacy format is sections of plain numbers; no VTK library is needed to write it. An
+// unstructured grid, not POLYDATA: ParaView reads both, and so do more other readers (meshio).
 
 #include <cstdint>
 #include <cstdio>
@@ -57,22 +59,35 @@ void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const 
     auto write = [&](const std::string& prefix, auto&& body) {
         write_file_atomically_with(dir / (prefix + name + ".vtk"), [&](std::ostream& out) {
             out.precision(9);
-            out << "# vtk DataFile Version 3.0\n" << title << " step " << sim.step_count() << "\nASCII\nDATASET POLYDATA\n";
+            out << "# vtk DataFile Version 3.0\n" << title << " step " << sim.step_count() << "\nASCII\nDATASET UNSTRUCTURED_GRID\n";
             body(out);
         });
     };
     write("particles_", [&](std::ostream& out) {
         out << "POINTS " << n << " double\n";
         for (std::size_t i = 0; i < n; ++i) out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << '\n';
-        out << "VERTICES " << n << ' ' << 2 * n << '\n';
+        out << "CELLS " << n << ' ' << 2 * n << '\n';
         for (std::size_t i = 0; i < n; ++i) out << "1 " << i << '\n';
+        out << "CELL_TYPES " << n << '\n';  // 1: VTK_VERTEX
+        for (std::size_t i = 0; i < n; ++i) out << "1\n";
         out << "POINT_DATA " << n << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
         for (std::size_t i = 0; i < n; ++i) out << p.radius[i] << '\n';
         out << "SCALARS species int 1\nLOOKUP_TABLE default\n";
         for (std::size_t i = 0; i < n; ++i) out << p.species[i] << '\n';
         out << "SCALARS coordination int 1\nLOOKUP_TABLE default\n";
         for (std::size_t i = 0; i < n; ++i) out << coordination[i] << '\n';
+        // Image counters: the unwrapped position is the point + H image (io/lammps_dump.hpp).
+        out << "SCALARS image int 3\nLOOKUP_TABLE default\n";
+        for (std::size_t i = 0; i < n; ++i) {
+            const Eigen::Vector3i k = p.image.empty() ? Eigen::Vector3i::Zero() : p.image[i];
+            out << k[0] << ' ' << k[1] << ' ' << k[2] << '\n';
+        }
         out << "VECTORS velocity double\n";
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto v = (p.velocity[i] + sim.velocity_gradient() * p.position[i]).eval();
+            out << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+        }
+        out << "VECTORS fluctuating_velocity double\n";
         for (std::size_t i = 0; i < n; ++i) out << p.velocity[i].x() << ' ' << p.velocity[i].y() << ' ' << p.velocity[i].z() << '\n';
         out << "VECTORS force double\n";
         for (std::size_t i = 0; i < n; ++i) out << p.force[i].x() << ' ' << p.force[i].y() << ' ' << p.force[i].z() << '\n';
@@ -84,8 +99,10 @@ void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const 
             const auto& a = p.position[l.i];
             out << a.x() << ' ' << a.y() << ' ' << a.z() << '\n' << l.to[0] << ' ' << l.to[1] << ' ' << l.to[2] << '\n';
         }
-        out << "LINES " << m << ' ' << 3 * m << '\n';
+        out << "CELLS " << m << ' ' << 3 * m << '\n';
         for (std::size_t k = 0; k < m; ++k) out << "2 " << 2 * k << ' ' << 2 * k + 1 << '\n';
+        out << "CELL_TYPES " << m << '\n';  // 3: VTK_LINE
+        for (std::size_t k = 0; k < m; ++k) out << "3\n";
         out << "CELL_DATA " << m << "\nSCALARS normal_force double 1\nLOOKUP_TABLE default\n";
         for (const Line& l : lines) out << l.normal_force << '\n';
         out << "SCALARS state int 1\nLOOKUP_TABLE default\n";

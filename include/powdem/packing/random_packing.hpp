@@ -1,7 +1,8 @@
 #pragma once
 // Random loose packings in a periodic cube (docs/theory.md section 6): random sequential addition of
 // non-overlapping spheres at a prescribed relative density, monosize or polydisperse, with
-// species assigned by solid-volume fraction, reproducible from a seed. Denser states are reached
+// species assigned by solid-volume fraction (or each species with its own radius distribution),
+// reproducible from a seed. Denser states are reached
 // by compacting such a packing (the simulation's job), as the paper does.
 
 #include <algorithm>
@@ -17,22 +18,16 @@
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
+#include "powdem/packing/radius_distribution.hpp"
 
 namespace powdem {
-
-// Radii uniform in [min_radius, max_radius]; min == max is monosize.
-template <Real T>
-struct RadiusDistribution {
-    T min_radius{};
-    T max_radius{};
-    static RadiusDistribution monosize(T radius) { return {radius, radius}; }
-};
 
 template <Real T>
 struct PackingRequest {
     std::size_t particles = 400;
     T relative_density = T(0.3);               // solid volume / cell volume
-    RadiusDistribution<T> radii{};
+    RadiusDistribution<T> radii{};             // every species' radii (radius_distribution.hpp) ...
+    std::vector<RadiusDistribution<T>> species_radii{};  // ... or one per species (then `radii` is unused)
     std::vector<T> species_volume_fractions{T(1)};  // per species, summing to 1
     std::uint64_t seed = 1;
     // Random sequential addition gives up after these. Near 0.35 the last particles need many:
@@ -90,6 +85,29 @@ std::vector<std::uint32_t> assign_species(const std::vector<T>& radii, const std
     return species;
 }
 
+// Particles per species when each has its own distribution: n_s proportional to f_s / E[r^3]_s,
+// so that the expected solid volumes follow the fractions; rounded by largest remainder to sum
+// to the requested count.
+template <Real T>
+std::vector<std::size_t> species_counts(const PackingRequest<T>& request) {
+    const std::size_t k = request.species_radii.size();
+    std::vector<T> weight(k);
+    T total = T(0);
+    for (std::size_t s = 0; s < k; ++s) total += weight[s] = request.species_volume_fractions[s] / request.species_radii[s].mean_cube();
+    std::vector<std::size_t> counts(k);
+    std::vector<std::pair<T, std::size_t>> remainder;
+    std::size_t assigned = 0;
+    for (std::size_t s = 0; s < k; ++s) {
+        const T exact = T(request.particles) * weight[s] / total;
+        counts[s] = static_cast<std::size_t>(std::floor(exact));
+        assigned += counts[s];
+        remainder.emplace_back(exact - std::floor(exact), s);
+    }
+    std::stable_sort(remainder.begin(), remainder.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t j = 0; assigned < request.particles; ++j, ++assigned) ++counts[remainder[j % k].second];
+    return counts;
+}
+
 }  // namespace detail
 
 template <Real T>
@@ -100,9 +118,17 @@ template <Real T>
     }
     require_in_range("relative_density", request.relative_density, T(0), Bound::open,
                      random_sequential_addition_limit<T>, Bound::open);
-    require_positive("min_radius", request.radii.min_radius);
-    require_in_range("max_radius", request.radii.max_radius, request.radii.min_radius, Bound::closed,
-                     std::numeric_limits<T>::infinity(), Bound::open);
+    const bool per_species = !request.species_radii.empty();
+    if (per_species) {
+        if (request.species_radii.size() != request.species_volume_fractions.size()) {
+            throw invalid_parameter("powdem: species_radii has " + std::to_string(request.species_radii.size()) +
+                                    " distributions for " + std::to_string(request.species_volume_fractions.size()) +
+                                    " species_volume_fractions; give one per species");
+        }
+        for (std::size_t s = 0; s < request.species_radii.size(); ++s) request.species_radii[s].validate("species_radii[" + std::to_string(s) + "]");
+    } else {
+        request.radii.validate("radii");
+    }
     if (request.species_volume_fractions.empty()) {
         throw invalid_parameter("powdem: species_volume_fractions needs at least one species (got 0)");
     }
@@ -115,10 +141,27 @@ template <Real T>
 
     std::mt19937_64 rng(request.seed);
     std::uniform_real_distribution<T> unit(T(0), T(1));
-    std::vector<T> radii(request.particles);
-    for (T& r : radii) r = request.radii.min_radius + (request.radii.max_radius - request.radii.min_radius) * unit(rng);
-    // Place the largest first: it is where sequential addition fails.
-    std::sort(radii.begin(), radii.end(), std::greater<T>());
+    std::vector<T> radii;
+    std::vector<std::uint32_t> species_of;  // per_species: the species of radii[i]
+    T largest_radius = request.radii.max_radius;
+    if (!per_species) {
+        radii = request.radii.draw(request.particles, rng);
+        // Place the largest first: it is where sequential addition fails.
+        std::sort(radii.begin(), radii.end(), std::greater<T>());
+    } else {
+        const std::vector<std::size_t> counts = detail::species_counts(request);
+        std::vector<std::pair<T, std::uint32_t>> drawn;
+        largest_radius = T(0);
+        for (std::size_t s = 0; s < counts.size(); ++s) {
+            for (const T r : request.species_radii[s].draw(counts[s], rng)) drawn.emplace_back(r, static_cast<std::uint32_t>(s));
+            largest_radius = std::max(largest_radius, request.species_radii[s].max_radius);
+        }
+        std::stable_sort(drawn.begin(), drawn.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+        for (const auto& [r, s] : drawn) {
+            radii.push_back(r);
+            species_of.push_back(s);
+        }
+    }
     T solid = T(0);
     for (const T r : radii) solid += T(4) / T(3) * std::numbers::pi_v<T> * r * r * r;
     const T side = std::cbrt(solid / request.relative_density);
@@ -127,7 +170,7 @@ template <Real T>
 
     // A uniform bin grid of width >= the largest diameter: overlaps are checked against the
     // 27 neighbouring bins only. Fewer than 3 bins per side: check everything.
-    const T max_diameter = T(2) * request.radii.max_radius;
+    const T max_diameter = T(2) * largest_radius;
     const int bins = std::max(1, static_cast<int>(std::floor(side / max_diameter)));
     std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(bins) * bins * bins);
     auto bin_index = [&](const Vector3<T>& s, int dx, int dy, int dz) {
@@ -175,7 +218,7 @@ template <Real T>
                                     " attempts: ask for a looser packing and compact it");
         }
     }
-    packing.species = detail::assign_species(packing.radii, request.species_volume_fractions, rng);
+    packing.species = per_species ? species_of : detail::assign_species(packing.radii, request.species_volume_fractions, rng);
     return packing;
 }
 

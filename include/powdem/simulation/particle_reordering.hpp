@@ -20,16 +20,21 @@
 namespace powdem {
 
 /// Moves back by a lattice vector every position whose fractional coordinates left [0, 1) (the
-/// others are not touched): pair images then stay within {-1, 0, 1}^3 (pair_layout.hpp).
-/// Non-finite positions are left for the neighbour build to report.
+/// others are not touched): pair images then stay within {-1, 0, 1}^3 (pair_layout.hpp). The
+/// image counters, if given (one per position), count the translations. Non-finite positions are
+/// left for the neighbour build to report.
 template <Real T>
-void wrap_into_cell(const PeriodicCell<T>& cell, std::span<Vector3<T>> positions) noexcept {
-    for (Vector3<T>& x : positions) {
+void wrap_into_cell(const PeriodicCell<T>& cell, std::span<Vector3<T>> positions,
+                    std::span<Eigen::Vector3i> images = {}) noexcept {
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        Vector3<T>& x = positions[i];
         const Vector3<T> s = cell.to_fractional(x);
         if (!s.allFinite()) continue;
         const Vector3<T> n(std::floor(s[0]), std::floor(s[1]), std::floor(s[2]));
         if (n.isZero()) continue;
         x -= cell.matrix() * n;
+        // A particle crosses a face between two rebuilds, so n is -1, 0 or 1 here.
+        if (!images.empty()) images[i] += n.template cast<int>();
     }
 }
 
@@ -70,6 +75,7 @@ public:
         permute(particles.radius);
         permute(particles.mass);
         permute(particles.species);
+        permute(particles.image);
         permute(particles.angular_velocity);
         permute(particles.torque);
         permute(original_index);

@@ -3,6 +3,8 @@
 /// The particles a Simulation starts from: spheres wrapped into the cell, their masses from the
 /// species densities times the mass scaling, the inputs checked.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
@@ -24,16 +26,33 @@ template <Real T>
     return m * mass_scaling;
 }
 
-/// The mean of the radii; throws invalid_parameter for none (a simulation needs a particle).
+/// The smallest radius, which sets the neighbour skin (SimulationSettings::skin_ratio); throws
+/// invalid_parameter for none (a simulation needs a particle).
 template <Real T>
-[[nodiscard]] T mean_radius(std::span<const T> radii) {
+[[nodiscard]] T smallest_radius(std::span<const T> radii) {
     if (radii.empty()) throw invalid_parameter("powdem: a simulation needs at least one particle (got 0)");
-    T s = T(0);
-    for (const T x : radii) s += x;
-    return s / T(radii.size());
+    return *std::min_element(radii.begin(), radii.end());
 }
 
-/// Spheres at rest at the positions (wrapped into the cell), with their radii, species and scaled
+/// The integer n with `unwrapped = wrapped + H n` (H the cell matrix): the image counter of a
+/// position the cell wrapped. Throws invalid_parameter if it does not fit 32 bits.
+template <Real T>
+[[nodiscard]] Eigen::Vector3i lattice_translation(const PeriodicCell<T>& cell, const Vector3<T>& unwrapped,
+                                                  const Vector3<T>& wrapped) {
+    const Vector3<T> n = cell.to_fractional(unwrapped - wrapped);
+    Eigen::Vector3i out;
+    for (int k = 0; k < 3; ++k) {
+        const T rounded = std::round(n[k]);
+        if (!(std::abs(rounded) < T(2147483647))) {
+            throw invalid_parameter("powdem: a position " + detail::format_value(unwrapped[k]) +
+                                    " lies more than 2^31 cell lengths from the cell (image counters are 32-bit)");
+        }
+        out[k] = static_cast<int>(rounded);
+    }
+    return out;
+}
+
+/// Spheres at rest at the positions (wrapped into the cell, image counters set), with their radii, species and scaled
 /// masses. Throws invalid_parameter for inputs of different sizes, a species outside the table,
 /// a non-positive radius or a non-finite position.
 template <Real T>
@@ -55,6 +74,7 @@ template <Real T>
         }
         const T r = require_positive("radius", radii[i]);
         particles.add(cell.wrap(positions[i]), r, scaled_sphere_mass(species, species_of[i], r, mass_scaling), species_of[i]);
+        particles.image.back() = lattice_translation(cell, positions[i], particles.position.back());
     }
     return particles;
 }

@@ -78,7 +78,7 @@ public:
                SimulationSettings<T> settings = {})
         : model_(std::move(model)), species_(std::move(species)), cell_(std::move(cell)), damping_(std::move(damping)),
           settings_(validated_settings(settings)),
-          list_(settings_.skin_ratio * mean_radius(radii), max_interaction_range(model_, species_)),
+          list_(settings_.skin_ratio * smallest_radius(radii), max_interaction_range(model_, species_)),
           particles_(make_particles(species_, cell_, positions, radii, species_of, settings_.mass_scaling)) {
         if constexpr (Rotations) particles_.enable_rotations();
         const T largest_distance = T(2) * *std::max_element(radii.begin(), radii.end()) + list_.skin() + list_.interaction_range();
@@ -254,10 +254,11 @@ public:
         require_same_parameters(s.parameters, parameter_fingerprint(), options);
         require_restorable_particles(s.particles, particles_.size(), species_.size(), Rotations);
         particles_ = s.particles;
+        if (particles_.image.empty()) particles_.image.assign(particles_.size(), Eigen::Vector3i::Zero());
         if (cell_.set_matrix(s.cell_matrix) != CellStatus::ok) throw invalid_parameter("powdem: checkpoint cell matrix is invalid");
         // States captured by this class are wrapped already (capture_state rebuilds); this is a
         // no-op for them and keeps the image bound of pair_layout.hpp for any other.
-        wrap_into_cell<T>(cell_, particles_.position);
+        wrap_into_cell<T>(cell_, particles_.position, particles_.image);
         reset_original_index();
         uniform_.detect(species_, particles_);
         velocity_gradient_ = s.velocity_gradient;
@@ -325,7 +326,7 @@ private:
             }
             if (!list_.needs_rebuild(cell_, particles_.position, threads_)) return;  // also true for a NaN position
         }
-        wrap_into_cell<T>(cell_, particles_.position);
+        wrap_into_cell<T>(cell_, particles_.position, particles_.image);
         const bool reorder = settings_.reorder_particles && list_.build_count() > 0;
         if (reorder) reordering_.reorder(cell_, list_.list_cutoff(), particles_, original_index_);
         raise(check_neighbour_update(list_.build(cell_, particles_.position, particles_.radius)));

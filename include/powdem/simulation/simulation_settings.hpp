@@ -18,7 +18,7 @@ struct SimulationSettings {
     T time_step = T(0);             ///< s; 0: adaptive, time_step_safety x the critical step
     T time_step_safety = T(0.2);    ///< fraction of the critical step, (0, 1]
     T mass_scaling = T(1);          ///< uniform factor on every mass, >= 1
-    T skin_ratio = T(0.2);          ///< Verlet skin over the mean radius (0.2 R = 0.1 d, as the peers)
+    T skin_ratio = T(0.2);          ///< Verlet skin over the smallest radius (0.2 R = 0.1 d, as the peers; polydisperse: the small spheres' lists stay short)
     T max_overlap_ratio = T(0.5);   ///< h / min(r_p, r_q) above which the run stops
     T energy_blow_up_factor = T(2); ///< kinetic energy above this x (work in + initial) stops the run; +inf: off
     std::size_t time_step_update_every = 50;  ///< steps between critical-step estimates

@@ -58,6 +58,10 @@ void require_restorable_particles(const Particles<T>& p, std::size_t particles, 
                                     std::to_string(species - 1) + "] or a non-positive radius or mass");
         }
     }
+    if (!p.image.empty() && p.image.size() != p.size()) {
+        throw invalid_parameter("powdem: checkpoint holds " + std::to_string(p.image.size()) + " image counters for " +
+                                std::to_string(p.size()) + " particles");
+    }
     if (p.has_rotations() != rotations) {
         throw invalid_parameter("powdem: checkpoint rotational state does not match the simulation's Rotations");
     }
