@@ -99,10 +99,13 @@ void add_options(powdem::ParameterTable& t, Options& o) {
 }
 
 std::vector<double> parse_velocities(const std::string& text) {
+    const std::vector<std::string> items = powdem::split_list(text);
     std::vector<double> v;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');) v.push_back(powdem::parse_real(CLI::detail::trim_copy(item), "--velocities", speed_range));
-    if (v.empty() || text.back() == ',') throw usage_error("--velocities = '" + text + "': give one or more speeds, comma-separated");
+    for (const std::string& item : items) {
+        if (item.empty()) throw usage_error("--velocities = '" + text + "': give one or more speeds, comma-separated");
+        v.push_back(powdem::parse_real(item, "--velocities", speed_range));
+    }
+    if (v.empty()) throw usage_error("--velocities = '" + text + "': give one or more speeds, comma-separated");
     return v;
 }
 

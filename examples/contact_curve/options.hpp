@@ -9,7 +9,6 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -112,14 +111,7 @@ inline void check_options(const Options& o) {
     if (o.no_plot && o.require_plot) throw usage_error("--plot and --no-plot exclude each other");
 }
 
-/// The trimmed items of a comma list ("0, 1,sep"); a trailing comma gives an empty last item.
-inline std::vector<std::string> split_list(const std::string& text) {
-    std::vector<std::string> items;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');) items.push_back(CLI::detail::trim_copy(item));
-    if (!text.empty() && text.back() == ',') items.emplace_back();
-    return items;
-}
+using powdem::split_list;  // the trimmed items of a comma list (powdem/tools/strict_number.hpp)
 
 // --path's waypoints in units of the reference indentation h0; nullopt for "sep": an overlap just
 // past the separation of the branch the contact is on when the path reaches it.

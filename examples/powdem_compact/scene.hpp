@@ -245,14 +245,11 @@ inline powdem::RadiusDistribution<double> radius_distribution_of(const Scene& s)
     const std::string kind = text.substr(0, colon);
     std::vector<double> args;
     if (colon != std::string::npos) {
-        std::string rest = text.substr(colon + 1);
-        if (rest.empty()) throw bad("no numbers after ':'");
-        for (std::size_t start = 0;;) {
-            const std::size_t comma = rest.find(',', start);
-            const std::string item = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-            args.push_back(powdem::parse_real(powdem::detail::trim_blanks(item), "--radius-distribution", powdem::RealRange::closed(1e-3, 1e3)));
-            if (comma == std::string::npos) break;
-            start = comma + 1;
+        const std::vector<std::string> items = powdem::split_list(std::string_view(text).substr(colon + 1));
+        if (items.empty()) throw bad("no numbers after ':'");
+        for (const std::string& item : items) {
+            if (item.empty()) throw bad("an empty number in the list");
+            args.push_back(powdem::parse_real(item, "--radius-distribution", powdem::RealRange::closed(1e-3, 1e3)));
         }
     }
     const double r = s.radius;

@@ -75,8 +75,8 @@ TEST_CASE("Bad packing requests are refused with the parameter named", "[packing
     REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.relative_density = 0.5; })),
                         Catch::Contains("relative_density") && Catch::Contains("(0, 0.38"));
     REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.particles = 1; })), Catch::Contains("particles"));
-    REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.radii = {2e-4, 1e-4}; })), Catch::Contains("max_radius"));
-    REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.radii = {0.0, 1e-4}; })), Catch::Contains("min_radius"));
+    REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.radii = RadiusDistribution<double>::uniform(2e-4, 1e-4); })), Catch::Contains("max_radius"));
+    REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.radii = RadiusDistribution<double>::uniform(0.0, 1e-4); })), Catch::Contains("min_radius"));
     REQUIRE_THROWS_WITH(random_loose_packing(with([](auto& q) { q.species_volume_fractions = {0.5, 0.4}; })),
                         Catch::Contains("species_volume_fractions"));
     REQUIRE_THROWS_AS(random_loose_packing(with([](auto& q) { q.relative_density = 0.37; q.particles = 2000; q.attempts_per_particle = 20; })),

@@ -237,3 +237,14 @@ TEST_CASE("parse_integer refuses everything that is not one decimal integer", "[
         REQUIRE(refusal([&] { (void)parse_integer<std::uint64_t>(text, "--particles"); }).has_value());
     }
 }
+
+TEST_CASE("split_list: trimmed items of a comma list, empty items kept for the caller to refuse", "[tools][strict-number]") {
+    using V = std::vector<std::string>;
+    CHECK(split_list("") == V{});
+    CHECK(split_list("0.5") == V{"0.5"});
+    CHECK(split_list(" 0, 1 ,sep ") == V{"0", "1", "sep"});
+    CHECK(split_list("1,,2") == V{"1", "", "2"});
+    CHECK(split_list("1,") == V{"1", ""});   // a trailing comma is an empty last item
+    CHECK(split_list(",") == V{"", ""});
+    CHECK(split_list(" ") == V{""});
+}

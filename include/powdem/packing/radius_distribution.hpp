@@ -35,12 +35,12 @@ struct RadiusDistribution {
     RadiusLaw law = RadiusLaw::uniform;
     T median{};      ///< log-normal: exp(mean of ln r) (m)
     T log_sigma{};   ///< log-normal: standard deviation of ln r
-    std::vector<T> values;  ///< list: the radii (m)
+    std::vector<T> values{};  ///< list: the radii (m)
 
     /// Every radius r.
-    static RadiusDistribution monosize(T r) { return {r, r}; }
+    static RadiusDistribution monosize(T r) { return {r, r, RadiusLaw::uniform, T{}, T{}, {}}; }
     /// Uniform in [lo, hi].
-    static RadiusDistribution uniform(T lo, T hi) { return {lo, hi}; }
+    static RadiusDistribution uniform(T lo, T hi) { return {lo, hi, RadiusLaw::uniform, T{}, T{}, {}}; }
     /// Log-normal with the given median and standard deviation of ln r, truncated to [lo, hi]
     /// (drawn by rejection: the truncation must keep a fair share of the mass, checked by validate()).
     static RadiusDistribution log_normal(T median, T log_sigma, T lo, T hi) {

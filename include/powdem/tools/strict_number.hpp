@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "powdem/core/error.hpp"
 
@@ -113,6 +114,19 @@ inline bool equals_ignoring_case(std::string_view a, std::string_view b) {
     }
     if (!range.contains(value)) detail::refuse_number(option, text, "is outside the allowed range", range.describe());
     return value;
+}
+
+/// The items of a comma-separated list ("0, 1,sep"), each trimmed of blanks. An empty text gives
+/// no item; an empty item (",," or a trailing ",") is kept as "" for the caller to refuse.
+[[nodiscard]] inline std::vector<std::string> split_list(std::string_view text) {
+    std::vector<std::string> items;
+    if (text.empty()) return items;
+    for (std::size_t start = 0;;) {
+        const std::size_t comma = text.find(',', start);
+        items.emplace_back(detail::trim_blanks(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+        if (comma == std::string_view::npos) return items;
+        start = comma + 1;
+    }
 }
 
 /// Parses text as a decimal integer in [lo, hi]; throws invalid_parameter naming option, text
