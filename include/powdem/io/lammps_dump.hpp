@@ -21,7 +21,7 @@
 //   ix iy iz      image counters: the unwrapped position is x + ix a + iy b + iz c (LAMMPS's
 //                 convention; OVITO's "unwrap trajectories" and xu = x + ix lx + iy xy + iz xz)
 //   vx vy vz      the full velocity in the laboratory, fluctuation + L x (the affine field of the
-//                 deforming cell at the wrapped position, docs/theory.md section 7)
+//                 deforming cell at the wrapped position, docs/theory.md section 6)
 //   fluct_vx ...  the fluctuation about the affine field alone (what the damping and the kinetic
 //                 energy of the engine see)
 //   fx fy fz      the contact force of the last force evaluation
