@@ -3,7 +3,7 @@
 // can print powdem / LAMMPS per configuration.
 //
 //   powdem_scene_bench --particles N --density D --law hertz|adhesive --threads T --steps S
-//                      [--warmup W] [--seed K] [--json FILE] [--cache-dir DIR]
+//                      [--warmup W] [--seed K] [--json FILE] [--cache-dir DIR] [--energy]
 //
 // The scene (peers' lmp_bench.in / lmp_compress.in): monosize spheres d = 300 um, E = 70 GPa,
 // nu = 0.3, rho = 2700 kg/m^3, no mass scaling, fixed dt = 2e-8 s, neighbour skin 0.1 d, triply
@@ -41,6 +41,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "machine_info.hpp"
@@ -73,6 +74,7 @@ struct Options {
     std::uint64_t seed = 4242;
     std::string json_path;
     std::string cache_dir;
+    bool energy = false;
 };
 
 Material<T> material_of(const std::string& law) {
@@ -81,12 +83,14 @@ Material<T> material_of(const std::string& law) {
 }
 
 template <class Model>
-Model model_of();
-template <>
-HertzModel model_of<HertzModel>() { return HertzModel{Hertz<T>{}, CoulombFriction<T>{friction}}; }
-template <>
-AdhesiveModel model_of<AdhesiveModel>() {
-    return AdhesiveModel{ElasticPlasticAdhesive<T>{}, CoulombFriction<T>{friction}};
+Model model_of() {
+    if constexpr (model_tracks_energy<Model>) {
+        return Model(model_of<typename Model::model_type>());
+    } else if constexpr (std::is_same_v<Model, HertzModel>) {
+        return HertzModel{Hertz<T>{}, CoulombFriction<T>{friction}};
+    } else {
+        return AdhesiveModel{ElasticPlasticAdhesive<T>{}, CoulombFriction<T>{friction}};
+    }
 }
 
 SimulationSettings<T> settings_of(const Options& o) {
@@ -107,8 +111,8 @@ std::unique_ptr<Sim<Model>> make_sim(const Options& o, const PeriodicCell<T>& ce
 
 std::filesystem::path cache_path(const Options& o) {
     char name[128];
-    std::snprintf(name, sizeof name, "scene-v%d-%s-n%zu-d%.4f-seed%llu.ckpt", cache_format, o.law.c_str(), o.particles,
-                  o.density, static_cast<unsigned long long>(o.seed));
+    std::snprintf(name, sizeof name, "scene-v%d-%s%s-n%zu-d%.4f-seed%llu.ckpt", cache_format, o.law.c_str(),
+                  o.energy ? "-energy" : "", o.particles, o.density, static_cast<unsigned long long>(o.seed));
     return std::filesystem::path(o.cache_dir) / name;
 }
 
@@ -171,7 +175,7 @@ std::unique_ptr<Sim<Model>> prepare(const Options& o, nlohmann::json& info) {
 template <class Model>
 nlohmann::json normal_states(const Sim<Model>& sim) {
     nlohmann::json out = nlohmann::json::object();
-    if constexpr (!std::is_empty_v<typename Model::normal_law::history_type>) {
+    if constexpr (requires(const typename Model::history_type& h) { h.normal.state; }) {
         std::array<std::size_t, 6> count{};
         sim.for_each_listed_pair([&](std::size_t, std::size_t, const auto&, const auto& h) {
             ++count[static_cast<std::size_t>(h.normal.state)];
@@ -260,6 +264,12 @@ nlohmann::json run_scene(const Options& o) {
                     {"logical_cpus", powdem_scene::logical_cpus()},
                     {"compiler", powdem_scene::compiler()}};
     j["preparation"] = prep;
+    j["energy_books"] = o.energy;
+    if constexpr (Sim<Model>::tracks_energy) {
+        const auto& l = sim->energy_ledger();
+        j["energy"] = {{"cell_work", l.cell_work}, {"residual", l.residual()}, {"damping", l.dissipated.damping},
+                       {"friction", l.dissipated.friction}, {"plasticity", l.dissipated.plasticity}};
+    }
     return j;
 }
 
@@ -291,6 +301,7 @@ int main(int argc, char** argv) {
     app.add_option("--seed", o.seed, "seed of the random packing");
     app.add_option("--json", o.json_path, "write the result as JSON to this file");
     app.add_option("--cache-dir", o.cache_dir, "folder for compacted packings (empty: no cache)");
+    app.add_flag("--energy", o.energy, "keep the energy books (EnergyTracking): what they cost");
     o.cache_dir = (std::filesystem::temp_directory_path() / "powdem-scene-cache").string();
     CLI11_PARSE(app, argc, argv);
 
@@ -300,7 +311,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        const nlohmann::json j = o.law == "hertz" ? run_scene<HertzModel>(o) : run_scene<AdhesiveModel>(o);
+        const nlohmann::json j = o.law == "hertz" ? (o.energy ? run_scene<EnergyTracking<HertzModel>>(o) : run_scene<HertzModel>(o))
+                                                  : (o.energy ? run_scene<EnergyTracking<AdhesiveModel>>(o) : run_scene<AdhesiveModel>(o));
         print_line(j);
         if (!o.json_path.empty()) {
             std::ofstream out(o.json_path);

@@ -14,6 +14,7 @@
 #include "powdem/contact/coulomb_friction.hpp"
 #include "powdem/contact/crown_profile.hpp"
 #include "powdem/contact/elastic_plastic_adhesive.hpp"
+#include "powdem/contact/energy_tracking.hpp"
 #include "powdem/contact/hertz.hpp"
 #include "powdem/contact/law_test_harness.hpp"
 #include "powdem/contact/material.hpp"
@@ -25,6 +26,7 @@
 #include "powdem/contact/plastic_similarity.hpp"
 #include "powdem/contact/species_table.hpp"
 #include "powdem/contact/tsuji_damping.hpp"
+#include "powdem/contact/unloading_energy.hpp"
 
 #include "powdem/analysis/compaction_onset.hpp"
 #include "powdem/analysis/head_on_collision.hpp"
@@ -81,6 +83,7 @@
 #include "powdem/io/output_folder.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 
+#include "powdem/simulation/energy_ledger.hpp"
 #include "powdem/simulation/simulation.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
 #include "powdem/simulation/simulation_fingerprint.hpp"

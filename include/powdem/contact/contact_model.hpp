@@ -31,6 +31,13 @@ struct ContactForce {
     [[nodiscard]] Vector3<T> on_first(const Vector3<T>& n) const { return -normal.force * n + tangential; }
 };
 
+/// The elastic energy one contact stores, by law (J): the laws' `potential` (EnergyTracking).
+template <Real T>
+struct ContactEnergy {
+    T normal{};      ///< the normal law's
+    T tangential{};  ///< the tangential law's (its spring)
+};
+
 namespace detail {
 
 /// Both histories side by side; an empty one takes no room. When both are empty the whole history
@@ -174,6 +181,29 @@ public:
         if constexpr (requires { tangential_.pair_properties_changed(pair, history.tangential); }) {
             tangential_.pair_properties_changed(pair, history.tangential);
         }
+    }
+
+    /// True when each law reports the energy it stores: `normal.potential(h, pair, history)` and,
+    /// with friction, `tangential.potential(normal_response, pair, history)` (Hertz,
+    /// ElasticPlasticAdhesive, NormalDashpot of either, CoulombFriction). EnergyTracking needs it.
+    static constexpr bool has_potential =
+        requires(const Normal& n, scalar_type h, const PairProperties<scalar_type>& p, const typename Normal::history_type& hn) {
+            { n.potential(h, p, hn) } -> std::convertible_to<scalar_type>;
+        } && (!has_tangential || requires(const Tangential& t, const NormalResponse<scalar_type>& r,
+                                          const PairProperties<scalar_type>& p, const typename Tangential::history_type& ht) {
+            { t.potential(r, p, ht) } -> std::convertible_to<scalar_type>;
+        });
+
+    /// The energy each law stores in the state evaluate() left (history) at this overlap and
+    /// normal response; requires has_potential.
+    [[nodiscard]] ContactEnergy<scalar_type> potential(scalar_type overlap, const NormalResponse<scalar_type>& normal,
+                                                       const PairProperties<scalar_type>& pair, const history_type& history) const
+        requires has_potential
+    {
+        ContactEnergy<scalar_type> e;
+        e.normal = normal_.potential(overlap, pair, history.normal);
+        if constexpr (has_tangential) e.tangential = tangential_.potential(normal, pair, history.tangential);
+        return e;
     }
 
     /// The larger of the normal and tangential stiffness, for the critical time step.

@@ -98,6 +98,14 @@ public:
         return detail::coulomb::sticking_stiffness(stiffness_ratio(pair), pair.effective_modulus, normal.contact_radius);
     }
 
+    /// The energy of the sticking spring, (1/2) k_t |xi|^2 (J), with this step's k_t. k_t follows
+    /// the contact radius, so a growing contact stores more in the same elongation without work
+    /// (the usual incremental spring; the energy bookkeeping books that under friction).
+    [[nodiscard]] T potential(const NormalResponse<T>& normal, const PairProperties<T>& pair, const history_type& history) const noexcept {
+        const auto& s = history.elongation;
+        return stiffness(normal, pair) * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) / T(2);
+    }
+
     /// Tangential force on the first particle (Eq. 14); n is the unit normal from the first to the
     /// second, increment the relative displacement of the first particle's contact point over the
     /// step. Advances the spring in history. Each step the spring is rotated into the current

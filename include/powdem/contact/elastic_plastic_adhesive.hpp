@@ -35,6 +35,7 @@
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
+#include "powdem/contact/unloading_energy.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
 
@@ -163,6 +164,28 @@ public:
             case NormalState::reformed: return after_detachment(h, pair, history);
         }
         return {};
+    }
+
+    /// The elastic energy the contact stores at overlap h (J; docs/theory.md section 10): the work
+    /// it gives back if unloaded elastically from here to zero load. Hertz's (2/5) N h while never
+    /// plastic; on a plastic or unloading branch W(x) - W(x_ref) (unloading_energy.hpp), x_ref the
+    /// branch's zero load (Eq. 20); on a re-formed contact the same branch without adhesion, from
+    /// a = 0; 0 when separated or detached. `history` is the state evaluate() left at h. The force
+    /// jumps of the law (see the top of this file) happen at fixed h and change this energy: the
+    /// energy a snap releases, the energy a re-touch creates.
+    [[nodiscard]] T potential(T h, const PairProperties<T>& pair, const history_type& history) const {
+        switch (history.state) {
+            case NormalState::separated:
+            case NormalState::detached: return T(0);
+            case NormalState::elastic: return Hertz<T>{}.potential(h, pair, NoHistory{});
+            case NormalState::plastic:
+            case NormalState::unloading: return branch_potential(h, pair, history);
+            case NormalState::reformed: {
+                const ElasticUnloading<T> u = unloading_of(pair, history, false);
+                return unloading_work(u, u.radius_ratio(std::max(history.max_indentation - h, T(0))));
+            }
+        }
+        return T(0);
     }
 
     // Upper bound of dN/dh: Hertz 2 E a while never plastic; otherwise the elastic unloading
@@ -347,6 +370,26 @@ private:
             T force = point.load_without_adhesion;
             if constexpr (adhesive) force += u.adhesion_load(point.radius_ratio);
             return {force, point.radius_ratio * a0, NormalState::unloading};
+        }
+    }
+
+    // potential() on a plastic or unloading branch.
+    T branch_potential(T h, const PairProperties<T>& pair, const history_type& history) const {
+        const ElasticUnloading<T> u = unloading_of(pair, history, adhesive);
+        const T recovered = std::max(history.max_indentation - h, T(0));
+        const T x_ref = adhesive ? energy_reference_radius_ratio(u.adhesion_parameter()) : T(0);
+        if constexpr (Adhesion == AdhesionModel::displacement_consistent) {
+            const T reference = consistent_unloading_work(u, x_ref);
+            const T band = u.punch_displacement(T(1));
+            if (recovered <= band) {
+                // The band at a = a0 (N = N0 - 2 E a0 r) down to r = band, then the curve from x = 1.
+                const T a0 = u.plastic_contact_radius();
+                return consistent_unloading_work(u, T(1)) - reference + u.initial_load() * (band - recovered) -
+                       u.effective_modulus() * a0 * (band * band - recovered * recovered);
+            }
+            return consistent_unloading_work(u, consistent_radius_ratio(u, recovered, history.detach_radius_ratio)) - reference;
+        } else {
+            return unloading_work(u, u.radius_ratio(recovered)) - unloading_work(u, x_ref);
         }
     }
 

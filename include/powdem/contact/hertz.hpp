@@ -44,6 +44,12 @@ public:
         return T(2) * pair.effective_modulus * contact_radius(h, pair);
     }
 
+    /// The elastic energy stored at overlap h: the work of N from 0 to h, (8/15) E_pq sqrt(r_pq)
+    /// h^(5/2) = (2/5) N h (J); 0 for h <= 0.
+    [[nodiscard]] T potential(T h, const PairProperties<T>& pair, const history_type&) const noexcept {
+        return h <= T(0) ? T(0) : T(2) / T(5) * force(h, pair) * h;
+    }
+
     /// 0: Hertz acts only while the surfaces overlap.
     [[nodiscard]] T interaction_range(const PairProperties<T>&) const noexcept { return T(0); }
 

@@ -79,6 +79,13 @@ public:
         return law_.stiffness(h, pair, history) / (shrink * shrink);
     }
 
+    /// The law's stored energy (the dashpot stores none), where the law has one.
+    [[nodiscard]] scalar_type potential(scalar_type h, const PairProperties<scalar_type>& pair, const history_type& history) const
+        requires requires(const Law& l) { l.potential(h, pair, history); }
+    {
+        return law_.potential(h, pair, history);
+    }
+
     /// The law's.
     [[nodiscard]] scalar_type interaction_range(const PairProperties<scalar_type>& pair) const {
         return law_.interaction_range(pair);

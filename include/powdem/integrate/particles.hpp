@@ -79,6 +79,22 @@ struct Particles {
     [[nodiscard]] T moment_of_inertia(std::size_t i) const noexcept { return T(0.4) * mass[i] * radius[i] * radius[i]; }
 
     /// (1/2) sum m |v|^2 of the fluctuating velocities (+ (1/2) I |w|^2 with rotations), scaled masses.
+    /// The full velocity of particle i in the laboratory: its fluctuation plus the affine field
+    /// L x at its (wrapped) position, for the imposed velocity gradient l.
+    [[nodiscard]] Vector3<T> full_velocity(std::size_t i, const Matrix3<T>& l) const noexcept {
+        return velocity[i] + l * position[i];
+    }
+
+    /// (1/2) sum m |full_velocity|^2 (+ rotations): kinetic_energy() with the affine field added.
+    [[nodiscard]] T full_kinetic_energy(const Matrix3<T>& l) const noexcept {
+        T e = T(0);
+        for (std::size_t i = 0; i < size(); ++i) e += mass[i] * full_velocity(i, l).squaredNorm();
+        for (std::size_t i = 0; i < angular_velocity.size(); ++i) {
+            e += moment_of_inertia(i) * angular_velocity[i].squaredNorm();
+        }
+        return e / T(2);
+    }
+
     [[nodiscard]] T kinetic_energy() const noexcept {
         T e = T(0);
         for (std::size_t i = 0; i < size(); ++i) e += mass[i] * velocity[i].squaredNorm();

@@ -102,7 +102,7 @@ void write_lammps_dump(std::ostream& out, const Sim& sim) {
     for (std::size_t i = 0; i < n; ++i) {
         const Vector3<T> x = qt * p.position[i];
         const Vector3<T> fluct = qt * p.velocity[i];
-        const Vector3<T> full = qt * (p.velocity[i] + l * p.position[i]);
+        const Vector3<T> full = qt * p.full_velocity(i, l);
         const Vector3<T> f = qt * p.force[i];
         const Eigen::Vector3i image = p.image.empty() ? Eigen::Vector3i::Zero() : p.image[i];
         out << original[i] + 1 << ' ' << p.species[i] + 1 << ' ' << p.radius[i] << ' ' << p.mass[i] << ' '

@@ -84,7 +84,7 @@ void write_vtk_snapshot(const std::filesystem::path& dir, const Sim& sim, const 
         }
         out << "VECTORS velocity double\n";
         for (std::size_t i = 0; i < n; ++i) {
-            const auto v = (p.velocity[i] + sim.velocity_gradient() * p.position[i]).eval();
+            const auto v = p.full_velocity(i, sim.velocity_gradient());
             out << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
         }
         out << "VECTORS fluctuating_velocity double\n";

@@ -17,9 +17,10 @@ template <Real T>
 class EnergyBudget {
 public:
     /// Adds one step's stress power -V sigma : L dt (compression positive) from the Love-Weber sum
-    /// `virial` (= V sigma) of the last forces and the velocity gradient L held over the step.
+    /// `virial` (= V sigma = sum b g^T, g the force on a contact's second particle) over the step
+    /// and the velocity gradient L held over it: the work -g . L b summed, i.e. -V^T : L dt.
     void add_stress_power(const Matrix3<T>& virial, const Matrix3<T>& velocity_gradient, T dt) noexcept {
-        external_work_ -= (virial.cwiseProduct(velocity_gradient)).sum() * dt;
+        external_work_ -= (virial.transpose().cwiseProduct(velocity_gradient)).sum() * dt;
     }
 
     /// Sets the energy at the start: kinetic plus stored elastic energy (J), and the rounding floor.

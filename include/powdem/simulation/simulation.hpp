@@ -20,6 +20,7 @@
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/contact/contact_history.hpp"
 #include "powdem/contact/contact_model.hpp"
+#include "powdem/contact/energy_tracking.hpp"
 #include "powdem/contact/species_table.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/parallel.hpp"
@@ -33,6 +34,7 @@
 #include "powdem/neighbour/verlet_list.hpp"
 #include "powdem/simulation/contact_view.hpp"
 #include "powdem/simulation/energy_budget.hpp"
+#include "powdem/simulation/energy_ledger.hpp"
 #include "powdem/simulation/pair_force_pass.hpp"
 #include "powdem/simulation/pair_properties_lookup.hpp"
 #include "powdem/simulation/particle_reordering.hpp"
@@ -59,11 +61,16 @@ namespace powdem {
 /// Rotations: off by default (the paper omits them, docs/theory.md section 4). With Rotations =
 /// true each sphere carries an angular velocity, tangential forces exert torques about its centre,
 /// and the contact-point velocity includes w x r; with false none of it is stored or computed.
+///
+/// Energy: with a model wrapped in EnergyTracking (contact/energy_tracking.hpp) the run keeps the
+/// energy books of energy_ledger.hpp (energy_ledger()); any other model pays nothing for them.
 template <SimulationContactModel Model, Damping<typename Model::scalar_type> D = LocalDamping<typename Model::scalar_type>,
           bool Rotations = false>
 class Simulation {
 public:
     static constexpr bool rotations = Rotations;          ///< whether angular velocities are integrated
+    /// Whether the run keeps energy books: the model is an EnergyTracking one.
+    static constexpr bool tracks_energy = model_tracks_energy<Model>;
     using scalar_type = typename Model::scalar_type;      ///< the model's floating-point type
     using T = scalar_type;                                ///< short for scalar_type
     using history_type = typename Model::history_type;    ///< per-contact memory of the model
@@ -90,6 +97,7 @@ public:
         update_neighbours(true);
         compute_forces();
         update_time_step();
+        if constexpr (tracks_energy) open_energy_books();
     }
 
     // ---- state -------------------------------------------------------------------------------
@@ -122,15 +130,19 @@ public:
     void set_velocity(std::size_t i, const Vector3<T>& v) {
         require_particle_index(i, particles_.size());
         require_finite_velocities<T>(std::span<const Vector3<T>>(&v, 1), 1, i);
+        const T kinetic_before = tracks_energy ? particles_.kinetic_energy() : T(0);  // O(N): books only
         particles_.velocity[i] = v;
         if (step_ == 0) update_time_step();  // re-evaluates the starting energy
+        if constexpr (tracks_energy) book_imposed_velocities(kinetic_before);
     }
 
     /// All fluctuating velocities at once (one energy/time-step update instead of one per particle).
     void set_velocities(std::span<const Vector3<T>> v) {
         require_finite_velocities(v, particles_.size());
+        const T kinetic_before = tracks_energy ? particles_.kinetic_energy() : T(0);  // O(N): books only
         std::copy(v.begin(), v.end(), particles_.velocity.begin());
         if (step_ == 0) update_time_step();
+        if constexpr (tracks_energy) book_imposed_velocities(kinetic_before);
     }
 
     // ---- observables -------------------------------------------------------------------------
@@ -145,6 +157,16 @@ public:
     [[nodiscard]] T coordination() const noexcept { return T(2) * T(touching_) / T(particles_.size()); }  ///< Z = 2 contacts / N.
     /// (1/2) sum m v^2 of the fluctuating velocities (+ rotations), scaled masses.
     [[nodiscard]] T kinetic_energy() const noexcept { return particles_.kinetic_energy(); }
+    /// (1/2) sum m |v + L x|^2 (+ rotations): with the affine velocity of the wrapped positions,
+    /// as the dump and VTK writers give it (Particles::full_velocity).
+    [[nodiscard]] T full_kinetic_energy() const noexcept { return particles_.full_kinetic_energy(velocity_gradient_); }
+    /// The energy books since construction (or the last restore_state): cell work, kinetic and
+    /// stored energy, and each dissipation (energy_ledger.hpp). For EnergyTracking models only.
+    [[nodiscard]] const EnergyLedger<T>& energy_ledger() const noexcept
+        requires tracks_energy
+    {
+        return ledger_;
+    }
 
     /// Calls visit(ContactView) for every listed pair whose surfaces are in touch. Its force is the
     /// model's at the current positions and, for a law that sees the motion (a dashpot), the
@@ -179,7 +201,7 @@ public:
     void step() {
         const T dt = time_step_;
         const Matrix3<T> increment = displacement_gradient_increment(velocity_gradient_, dt, settings_.deformation);
-        energy_.add_stress_power(stress_.virial(), velocity_gradient_, dt);  // with the stress of the last forces
+        const Matrix3<T> virial_before = stress_.virial();
         // The cell is checked before the particles move: a failure leaves them where they were.
         PeriodicCell<T> moved = cell_;
         if (moved.apply_displacement_gradient(increment) != CellStatus::ok) {
@@ -188,8 +210,17 @@ public:
         }
         cell_ = moved;
         first_half_step(dt, increment);
-        update_neighbours(false);
+        update_neighbours(false);  // may re-number the particles: the mid-step state is saved after
+        if constexpr (tracks_energy) save_mid_step();
         const T kinetic = compute_forces(dt);
+        // The stress power over the step by the trapezoid rule, from the stresses of its two ends.
+        const Matrix3<T> mean_virial = (virial_before + stress_.virial()) / T(2);
+        energy_.add_stress_power(mean_virial, velocity_gradient_, dt);
+        if constexpr (tracks_energy) {
+            book_cell_work(virial_before, increment, dt);
+            book_particles(dt, kinetic);
+            book_contacts();
+        }
         ++step_;
         time_ += dt;
         raise(check_finite_state(particles_, kinetic));
@@ -214,12 +245,21 @@ public:
         require_range_within(model_, species, list_.interaction_range());
         update_neighbours(true);
         species_ = std::move(species);
+        const T kinetic_before = tracks_energy ? particles_.kinetic_energy() : T(0);  // O(N): books only
         recompute_masses(particles_, species_, settings_.mass_scaling);
         uniform_.detect(species_, particles_);
         if constexpr (model_has_pair_properties_hook<Model>) {
             for_each_pair_entry(list_, [&](std::size_t i, std::size_t j, std::size_t p) {
                 model_.pair_properties_changed(pair_of(i, j), store_[p]);
             });
+        }
+        if constexpr (tracks_energy) {
+            // New masses and pair properties change the kinetic and stored energy without work.
+            const ContactEnergy<T> before = ledger_.stored;
+            ledger_.kinetic = particles_.kinetic_energy();
+            ledger_.stored = stored_contact_energy();
+            ledger_.imposed_change += ledger_.kinetic - kinetic_before + (ledger_.stored.normal - before.normal) +
+                                       (ledger_.stored.tangential - before.tangential);
         }
     }
 
@@ -277,6 +317,7 @@ public:
         stress_ = love_weber_from_virial(s.virial);  // forces and torques are the state's own
         touching_ = static_cast<std::size_t>(s.contacts_in_touch);
         critical_time_step_ = s.critical_time_step;
+        if constexpr (tracks_energy) open_energy_books();  // the books restart from the restored state
     }
 
 private:
@@ -379,6 +420,97 @@ private:
         }
     }
 
+    // ---- energy books (EnergyTracking models) -------------------------------------------------
+    // Opens the books at the current state: what the first evaluation booked (the overlaps the
+    // run starts with are not work of this run) is cleared.
+    void open_energy_books() {
+        collect_contact_books(false);
+        ledger_ = EnergyLedger<T>{};
+        ledger_.kinetic = ledger_.kinetic_start = particles_.kinetic_energy();
+        ledger_.stored = ledger_.stored_start = stored_contact_energy();
+    }
+
+    // The mid-step velocities (after the first half kick and the drift) and the forces of the
+    // step's start, for book_particles.
+    void save_mid_step() {
+        mid_velocity_ = particles_.velocity;
+        start_force_ = particles_.force;
+        if constexpr (Rotations) {
+            mid_spin_ = particles_.angular_velocity;
+            start_torque_ = particles_.torque;
+        }
+    }
+
+    // The particles' side of the step: the work of the contact forces over the drift,
+    // (F0 + F1) / 2 . v_mid dt (and the torques' over the rotation), and the damping's dissipation,
+    // that work less the change of the kinetic energy.
+    void book_particles(T dt, T kinetic) {
+        T work = T(0);
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            work += (start_force_[i] + particles_.force[i]).dot(mid_velocity_[i]) * dt / T(2);
+        }
+        if constexpr (Rotations) {
+            for (std::size_t i = 0; i < particles_.size(); ++i) {
+                work += (start_torque_[i] + particles_.torque[i]).dot(mid_spin_[i]) * dt / T(2);
+            }
+        }
+        ledger_.kick_work += work;
+        ledger_.dissipated.damping += work - (kinetic - ledger_.kinetic);
+        ledger_.kinetic = kinetic;
+    }
+
+    // The cell's work over the step as the integrator moves the particles: each contact's branch
+    // goes from b0 (the step's start) by the drift to b0 + dv dt, then by the affine map E to b1, and
+    // the cell does -(g0 + g1) / 2 . E (b0 + dv dt) on it (g: the force on its second particle).
+    // Summed over contacts: V0^T : E + dt E : sum_i F0_i v_mid_i^T (the drift, through the
+    // particles' own forces) + V1^T : E (I + E)^-1, V = sum b g^T the Love-Weber sums. The
+    // trapezoid rule of the stress power misses the drift term, an O(dt) error where L v is large.
+    void book_cell_work(const Matrix3<T>& virial_before, const Matrix3<T>& increment, T dt) {
+        Matrix3<T> drift = Matrix3<T>::Zero();
+        for (std::size_t i = 0; i < particles_.size(); ++i) drift += start_force_[i] * mid_velocity_[i].transpose();
+        const Matrix3<T> back = increment * (Matrix3<T>::Identity() + increment).inverse();
+        const T work = virial_before.transpose().cwiseProduct(increment).sum() + dt * increment.cwiseProduct(drift).sum() +
+                       stress_.virial().transpose().cwiseProduct(back).sum();
+        ledger_.cell_work -= work / T(2);
+    }
+
+    // Velocities set between steps: kinetic energy given without work.
+    void book_imposed_velocities(T kinetic_before) {
+        ledger_.kinetic = particles_.kinetic_energy();
+        ledger_.imposed_change += ledger_.kinetic - kinetic_before;
+    }
+
+    // Each contact's books of this step into the ledger: read once, then cleared. With
+    // into_ledger = false (opening the books) they are cleared only.
+    void collect_contact_books(bool into_ledger) {
+        EnergyLedger<T>& l = ledger_;
+        for (std::size_t p = 0; p < store_.size(); ++p) {
+            history_type& h = store_[p];
+            if (!h.evaluated) continue;
+            h.evaluated = false;
+            if (!into_ledger) continue;
+            l.contact_work += h.step.normal_work + h.step.tangential_work;
+            l.dissipated.friction += h.step.friction;
+            l.dissipated.plasticity += h.step.normal_loss;
+            l.dissipated.snaps += h.step.snap;
+            l.dissipated.retouches += h.step.retouch;
+        }
+    }
+
+    void book_contacts() {
+        collect_contact_books(true);
+        ledger_.stored = stored_contact_energy();
+    }
+
+    ContactEnergy<T> stored_contact_energy() const {
+        ContactEnergy<T> e;
+        for (std::size_t p = 0; p < store_.size(); ++p) {
+            e.normal += store_[p].stored.normal;
+            e.tangential += store_[p].stored.tangential;
+        }
+        return e;
+    }
+
     [[noreturn]] void fail(const FailureReport& report) const { throw SimulationFailure(report, step_); }
     void raise(const std::optional<FailureReport>& report) const { if (report) fail(*report); }
 
@@ -397,6 +529,9 @@ private:
     T time_step_ = T(0);
     T critical_time_step_ = std::numeric_limits<T>::infinity();
     EnergyBudget<T> energy_;
+    EnergyLedger<T> ledger_;                 // EnergyTracking models only
+    std::vector<Vector3<T>> mid_velocity_, start_force_;  // save_mid_step (tracking only)
+    std::vector<Vector3<T>> mid_spin_, start_torque_;     // the same, rotations
     std::size_t touching_ = 0;
     int threads_ = resolve_threads(settings_.threads);
     UniformPairs<T> uniform_;
