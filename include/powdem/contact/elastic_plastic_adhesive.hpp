@@ -35,11 +35,15 @@
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
 #include "powdem/contact/plastic_similarity.hpp"
-#include "powdem/contact/unloading_energy.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem {
+
+/// The stored energy along an unloading branch (contact/unloading_energy.hpp, which defines it):
+/// ElasticPlasticAdhesive::potential needs that header, every other member does not.
+template <Real T>
+struct UnloadingEnergy;
 
 // How adhesion enters elastic unloading.
 enum class AdhesionModel : std::uint8_t {
@@ -172,7 +176,7 @@ public:
     /// branch's zero load (Eq. 20); on a re-formed contact the same branch without adhesion, from
     /// a = 0; 0 when separated or detached. `history` is the state evaluate() left at h. The force
     /// jumps of the law (see the top of this file) happen at fixed h and change this energy: the
-    /// energy a snap releases, the energy a re-touch creates.
+    /// energy a snap releases, the energy a re-touch creates. Needs contact/unloading_energy.hpp.
     [[nodiscard]] T potential(T h, const PairProperties<T>& pair, const history_type& history) const {
         switch (history.state) {
             case NormalState::separated:
@@ -182,7 +186,7 @@ public:
             case NormalState::unloading: return branch_potential(h, pair, history);
             case NormalState::reformed: {
                 const ElasticUnloading<T> u = unloading_of(pair, history, false);
-                return unloading_work(u, u.radius_ratio(std::max(history.max_indentation - h, T(0))));
+                return UnloadingEnergy<T>::work(u, u.radius_ratio(std::max(history.max_indentation - h, T(0))));
             }
         }
         return T(0);
@@ -377,19 +381,19 @@ private:
     T branch_potential(T h, const PairProperties<T>& pair, const history_type& history) const {
         const ElasticUnloading<T> u = unloading_of(pair, history, adhesive);
         const T recovered = std::max(history.max_indentation - h, T(0));
-        const T x_ref = adhesive ? energy_reference_radius_ratio(u.adhesion_parameter()) : T(0);
+        const T x_ref = adhesive ? UnloadingEnergy<T>::reference_radius_ratio(u.adhesion_parameter()) : T(0);
         if constexpr (Adhesion == AdhesionModel::displacement_consistent) {
-            const T reference = consistent_unloading_work(u, x_ref);
+            const T reference = UnloadingEnergy<T>::consistent_work(u, x_ref);
             const T band = u.punch_displacement(T(1));
             if (recovered <= band) {
                 // The band at a = a0 (N = N0 - 2 E a0 r) down to r = band, then the curve from x = 1.
                 const T a0 = u.plastic_contact_radius();
-                return consistent_unloading_work(u, T(1)) - reference + u.initial_load() * (band - recovered) -
+                return UnloadingEnergy<T>::consistent_work(u, T(1)) - reference + u.initial_load() * (band - recovered) -
                        u.effective_modulus() * a0 * (band * band - recovered * recovered);
             }
-            return consistent_unloading_work(u, consistent_radius_ratio(u, recovered, history.detach_radius_ratio)) - reference;
+            return UnloadingEnergy<T>::consistent_work(u, consistent_radius_ratio(u, recovered, history.detach_radius_ratio)) - reference;
         } else {
-            return unloading_work(u, u.radius_ratio(recovered)) - unloading_work(u, x_ref);
+            return UnloadingEnergy<T>::work(u, u.radius_ratio(recovered)) - UnloadingEnergy<T>::work(u, x_ref);
         }
     }
 

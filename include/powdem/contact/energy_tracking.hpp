@@ -19,6 +19,7 @@
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/normal_response.hpp"
 #include "powdem/contact/pair_properties.hpp"
+#include "powdem/contact/unloading_energy.hpp"
 #include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/core/types.hpp"
 
@@ -160,9 +161,5 @@ private:
         requires(const Model& m, const PairProperties<T>& p, typename Model::history_type& h) { m.pair_properties_changed(p, h); };
     Model model_;
 };
-
-/// True for a model that keeps energy books per contact (EnergyTracking).
-template <class M>
-inline constexpr bool model_tracks_energy = requires { requires M::tracks_energy; };
 
 }  // namespace powdem

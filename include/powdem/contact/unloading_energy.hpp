@@ -11,7 +11,6 @@
 #include <optional>
 
 #include <boost/math/quadrature/gauss.hpp>
-#include <boost/math/special_functions/beta.hpp>
 
 #include "powdem/contact/detail/circular_segment.hpp"
 #include "powdem/contact/mesarovic_johnson.hpp"
@@ -23,7 +22,7 @@ namespace detail {
 
 /// I(x) = integral of t^(5/2) / sqrt(1 - t^2) from 0 to x = B(x^2; 7/4, 1/2) / 2: below x = 1/2 its
 /// series sum c_n x^(2n+7/2) / (2n + 7/2), c_n = binom(2n, n) / 4^n (to eps, ratio <= 1/4); above,
-/// the complete B(7/4, 1/2) / 2 (computed once) less the integral of cos(p)^(5/2) from 0 to
+/// the complete B(7/4, 1/2) / 2 (from std::tgamma, once) less the integral of cos(p)^(5/2) from 0 to
 /// acos(x) (t = cos p), by Gauss-Legendre: cos^(5/2) is analytic there, its nearest singularity
 /// p = pi/2 half an interval beyond acos(1/2), so 15 points reach eps (Boost's incomplete beta
 /// takes 2 us, the quadrature 0.05-0.2).
@@ -43,7 +42,8 @@ template <Real T>
         }
         return sum;
     }
-    static const T whole = boost::math::beta(T(7) / T(4), T(1) / T(2)) / T(2);
+    // B(7/4, 1/2) / 2 = Gamma(7/4) Gamma(1/2) / (2 Gamma(9/4))
+    static const T whole = std::tgamma(T(7) / T(4)) * std::sqrt(pi_v<T>) / (T(2) * std::tgamma(T(9) / T(4)));
     if (x >= T(1)) return whole;
     auto integrand = [](T p) {
         const T c = std::cos(p);
@@ -148,5 +148,15 @@ template <Real T>
 [[nodiscard]] T energy_reference_radius_ratio(T adhesion_parameter) {
     return detail::energy_reference_root(adhesion_parameter);
 }
+
+/// The functions above for ElasticPlasticAdhesive::potential, which names this class only (declared
+/// in elastic_plastic_adhesive.hpp, defined here) so that the law's header does not pull in the
+/// quadrature for every user: calling potential() needs this header (energy_tracking.hpp includes it).
+template <Real T>
+struct UnloadingEnergy {
+    [[nodiscard]] static T work(const ElasticUnloading<T>& u, T x) { return unloading_work(u, x); }
+    [[nodiscard]] static T consistent_work(const ElasticUnloading<T>& u, T x) { return consistent_unloading_work(u, x); }
+    [[nodiscard]] static T reference_radius_ratio(T c) { return energy_reference_radius_ratio(c); }
+};
 
 }  // namespace powdem

@@ -20,7 +20,6 @@
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/contact/contact_history.hpp"
 #include "powdem/contact/contact_model.hpp"
-#include "powdem/contact/energy_tracking.hpp"
 #include "powdem/contact/species_table.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/parallel.hpp"

@@ -93,6 +93,11 @@ inline constexpr bool model_has_pair_properties_hook =
 template <class M>
 inline constexpr bool model_sees_motion = requires { requires M::sees_motion; };
 
+/// True when M declares `static constexpr bool tracks_energy = true` (EnergyTracking,
+/// contact/energy_tracking.hpp): the engine then keeps the energy books (Simulation::energy_ledger).
+template <class M>
+inline constexpr bool model_tracks_energy = requires { requires M::tracks_energy; };
+
 /// True when the engine evaluates M in lanes: the model declares a lane kernel and the build has
 /// SIMD selects (lanes_vectorise, contact/lanes/contact_lanes.hpp).
 template <class M>
