@@ -63,8 +63,9 @@ struct EnergyTrackingHistory : Inner {
 
 /// Model with energy books per contact: the same forces, to the bit, and per contact the step's
 /// work, stored energy and losses (ContactEnergyStep). Simulation<EnergyTracking<Model>> sums
-/// them (Simulation::energy_ledger). Evaluated per contact, never in lanes: the books cost about
-/// what the law does (measured in the closing note of the energy issue).
+/// them (Simulation::energy_ledger). Evaluated per contact, never in lanes: the books cost x2.5
+/// per particle-step with Hertz and x9.3 with the adhesive law, whose stored energy needs each
+/// branch's zero-load root and beta integral every step (docs/validation.md, "The energy balance").
 template <class Model>
     requires Model::has_potential
 class EnergyTracking {
