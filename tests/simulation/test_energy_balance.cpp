@@ -22,6 +22,7 @@
 #include "powdem/control/run.hpp"
 #include "powdem/packing/random_packing.hpp"
 #include "powdem/simulation/simulation.hpp"
+#include "simulation_scenes.hpp"
 
 namespace {
 
@@ -31,16 +32,13 @@ using Law = ElasticPlasticAdhesive<double, AdhesionModel::paper>;
 using Frictional = ContactModel<Law, CoulombFriction<double>>;
 using Tracked = EnergyTracking<Frictional>;
 
-Material<double> fig3(double w) { return Material<double>{120e9, 0.34, 400e6, 7800, w}; }
-
-Packing<double> loose(std::size_t n, std::uint64_t seed) {
-    PackingRequest<double> request;
-    request.particles = n;
-    request.relative_density = 0.35;
-    request.radii = RadiusDistribution<double>::monosize(150e-6);
-    request.seed = seed;
-    return random_loose_packing(request);
+Material<double> fig3(double w) {
+    Material<double> m = fig3_material<double>();
+    m.work_of_adhesion = w;
+    return m;
 }
+
+Packing<double> loose(std::size_t n, std::uint64_t seed) { return powdem_sim_test::monosize_packing(n, 0.35, 150e-6, seed); }
 
 std::vector<Vector3<double>> random_velocities(std::size_t n, double s, std::uint64_t seed) {
     std::mt19937_64 rng(seed);

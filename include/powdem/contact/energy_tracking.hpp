@@ -12,7 +12,6 @@
 #include <cmath>
 #include <limits>
 #include <utility>
-#include <type_traits>
 
 #include "powdem/contact/contact_history.hpp"
 #include "powdem/contact/contact_kinematics.hpp"
@@ -104,12 +103,7 @@ public:
             const Vector3<T> before(history.tangential_force[0], history.tangential_force[1], history.tangential_force[2]);
             s.tangential_work = -(before + f.tangential).dot(k.tangential_increment) / T(2);
         }
-        ContactEnergy<T> stored;
-        try {
-            stored = model_.potential(k.overlap, f.normal, pair, inner(history));
-        } catch (...) {  // a law's root search failing: the books say so, the forces go on
-            stored.normal = stored.tangential = std::numeric_limits<T>::quiet_NaN();
-        }
+        const ContactEnergy<T> stored = stored_energy(k.overlap, f.normal, pair, history);
         s.friction = s.tangential_work - (stored.tangential - history.stored.tangential);
         const T loss = s.normal_work - (stored.normal - history.stored.normal);
         const bool was_in = in_contact(history.state);
@@ -122,7 +116,7 @@ public:
             s.normal_loss = loss;
         }
         history.overlap = k.overlap;
-        history.normal_force = in_contact(f.normal.state) ? f.normal.force : T(0);
+        history.normal_force = is_in ? f.normal.force : T(0);
         history.tangential_force = {f.tangential[0], f.tangential[1], f.tangential[2]};
         history.stored = stored;
         history.state = f.normal.state;
@@ -147,14 +141,21 @@ public:
         ContactKinematics<T> at_rest;
         at_rest.overlap = history.overlap;
         const ContactForce<T> f = model_.evaluate(at_rest, pair, scratch);
-        try {
-            history.stored = model_.potential(history.overlap, f.normal, pair, inner(history));
-        } catch (...) {
-            history.stored.normal = history.stored.tangential = std::numeric_limits<T>::quiet_NaN();
-        }
+        history.stored = stored_energy(history.overlap, f.normal, pair, history);
     }
 
 private:
+    // The model's potential; NaN if a law's root search fails: the books say so, the forces go on.
+    ContactEnergy<T> stored_energy(T overlap, const NormalResponse<T>& normal, const PairProperties<T>& pair,
+                                   const history_type& history) const noexcept {
+        try {
+            return model_.potential(overlap, normal, pair, inner(history));
+        } catch (...) {
+            const T nan = std::numeric_limits<T>::quiet_NaN();
+            return {nan, nan};
+        }
+    }
+
     using inner_history = typename Model::history_type;
     static inner_history& inner(history_type& h) noexcept { return h; }
     static const inner_history& inner(const history_type& h) noexcept { return h; }

@@ -57,29 +57,6 @@ template <Real T>
     return whole - boost::math::quadrature::gauss<T, 15>::integrate(integrand, T(0), p);
 }
 
-/// The zero-load ratio of Eq. 20 for the stored energy's reference, to 1e-10: Newton on
-/// x^(3/2) f(x)/x^3 = s from the small-c root (3 s / 2)^(2/3), where two or three steps reach it; the
-/// bracketed root (zero_load_radius_ratio) beyond x = 0.3, or where Newton has not settled.
-/// An error dx in the reference moves the energy by W''(x_ref) dx^2 / 2 only: W is stationary there.
-template <Real T>
-[[nodiscard]] T energy_reference_root(T c) {
-    if (!(c > T(0))) return T(0);
-    const T s = std::sqrt(T(2) * c * (T(2) * pi_v<T> - T(4)));
-    T x = std::cbrt(T(1.5) * s * T(1.5) * s);
-    if (x < T(0.3)) {
-        for (int i = 0; i < 6; ++i) {
-            const T root_x = std::sqrt(x);
-            const T q = x * root_x * circular_segment_over_cube(x);  // f(x) / x^(3/2)
-            const T dq = T(2) * root_x / std::sqrt((T(1) - x) * (T(1) + x)) - T(1.5) * q / x;
-            const T step = (q - s) / dq;
-            x -= step;
-            // 1e-10 of x is enough (the error moves the energy by ~1e-20 of it); float stops at its eps.
-            if (std::abs(step) <= std::max(T(1e-10), T(64) * std::numeric_limits<T>::epsilon()) * x) return x;
-        }
-    }
-    return zero_load_radius_ratio(c).value_or(T(1));
-}
-
 }  // namespace detail
 
 /// W(x) = integral of N_u dh from a = 0 to a = x a0 along Eq. 9-11: N_u = A f(x) - K x^(3/2)
@@ -113,7 +90,7 @@ template <Real T>
     }
     T work = area_term * h * g;
     if (u.work_of_adhesion() > T(0) && x > T(0)) {
-        const T k = T(2) * std::sqrt(T(2) * detail::pi_v<T> * u.work_of_adhesion() * u.effective_modulus()) * a0 * std::sqrt(a0);
+        const T k = -u.adhesion_load(T(1));  // K = 2 sqrt(2 pi w E_pq) a0^(3/2), Eq. 11's adhesive term at a = a0
         work -= k * h * detail::adhesive_work_integral(x);
     }
     return work;
@@ -129,7 +106,7 @@ template <Real T>
     if (!(u.work_of_adhesion() > T(0)) || !(x > T(0))) return work;
     const T a0 = u.plastic_contact_radius();
     const T area_term = T(2) * u.contact_pressure() * a0 * a0;
-    const T k = T(2) * std::sqrt(T(2) * detail::pi_v<T> * u.work_of_adhesion() * u.effective_modulus()) * a0 * std::sqrt(a0);
+    const T k = -u.adhesion_load(T(1));  // K, as in unloading_work
     const T p = u.punch_displacement(T(1));
     auto integrand = [](T theta) {
         const T st = std::sin(theta);
@@ -143,11 +120,29 @@ template <Real T>
 /// The radius ratio the stored energy of a branch is measured from: the zero load of Eq. 20, or
 /// x = 1 when the whole branch is tensile (c > 0.540, no zero). The stored energy is then never
 /// negative: it is the work the contact gives back before its load vanishes (or, on a tensile
-/// branch, that a neck holds once stretched).
+/// branch, that a neck holds once stretched). Found to 1e-10 by Newton on x^(3/2) f(x)/x^3 = s
+/// from the small-c root (3 s / 2)^(2/3), where two or three steps reach it; by the bracketed root
+/// (zero_load_radius_ratio) beyond x = 0.3, or where Newton has not settled. An error dx in the
+/// reference moves the energy by W''(x_ref) dx^2 / 2 only: W is stationary there.
 template <Real T>
-[[nodiscard]] T energy_reference_radius_ratio(T adhesion_parameter) {
-    return detail::energy_reference_root(adhesion_parameter);
+[[nodiscard]] T energy_reference_radius_ratio(T c) {
+    if (!(c > T(0))) return T(0);
+    const T s = std::sqrt(T(2) * c * (T(2) * detail::pi_v<T> - T(4)));
+    T x = std::cbrt(T(1.5) * s * T(1.5) * s);
+    if (x < T(0.3)) {
+        for (int i = 0; i < 6; ++i) {
+            const T root_x = std::sqrt(x);
+            const T q = x * root_x * detail::circular_segment_over_cube(x);  // f(x) / x^(3/2)
+            const T dq = T(2) * root_x / std::sqrt((T(1) - x) * (T(1) + x)) - T(1.5) * q / x;
+            const T step = (q - s) / dq;
+            x -= step;
+            // 1e-10 of x is enough (the error moves the energy by ~1e-20 of it); float stops at its eps.
+            if (std::abs(step) <= std::max(T(1e-10), T(64) * std::numeric_limits<T>::epsilon()) * x) return x;
+        }
+    }
+    return zero_load_radius_ratio(c).value_or(T(1));
 }
+
 
 /// The functions above for ElasticPlasticAdhesive::potential, which names this class only (declared
 /// in elastic_plastic_adhesive.hpp, defined here) so that the law's header does not pull in the

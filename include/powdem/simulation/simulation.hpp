@@ -218,7 +218,7 @@ public:
         if constexpr (tracks_energy) {
             book_cell_work(virial_before, increment, dt);
             book_particles(dt, kinetic);
-            book_contacts();
+            ledger_.stored = read_contact_books(true);
         }
         ++step_;
         time_ += dt;
@@ -256,7 +256,7 @@ public:
             // New masses and pair properties change the kinetic and stored energy without work.
             const ContactEnergy<T> before = ledger_.stored;
             ledger_.kinetic = particles_.kinetic_energy();
-            ledger_.stored = stored_contact_energy();
+            ledger_.stored = read_contact_books(false);  // between steps: no books are pending
             ledger_.imposed_change += ledger_.kinetic - kinetic_before + (ledger_.stored.normal - before.normal) +
                                        (ledger_.stored.tangential - before.tangential);
         }
@@ -423,10 +423,10 @@ private:
     // Opens the books at the current state: what the first evaluation booked (the overlaps the
     // run starts with are not work of this run) is cleared.
     void open_energy_books() {
-        collect_contact_books(false);
+        const ContactEnergy<T> stored = read_contact_books(false);
         ledger_ = EnergyLedger<T>{};
         ledger_.kinetic = ledger_.kinetic_start = particles_.kinetic_energy();
-        ledger_.stored = ledger_.stored_start = stored_contact_energy();
+        ledger_.stored = ledger_.stored_start = stored;
     }
 
     // The mid-step velocities (after the first half kick and the drift) and the forces of the
@@ -479,12 +479,15 @@ private:
         ledger_.imposed_change += ledger_.kinetic - kinetic_before;
     }
 
-    // Each contact's books of this step into the ledger: read once, then cleared. With
-    // into_ledger = false (opening the books) they are cleared only.
-    void collect_contact_books(bool into_ledger) {
+    // One pass over the contacts: each one's books of this step into the ledger (into_ledger;
+    // opening the books only clears them), read once, then cleared; returns what they store.
+    ContactEnergy<T> read_contact_books(bool into_ledger) {
         EnergyLedger<T>& l = ledger_;
+        ContactEnergy<T> stored;
         for (std::size_t p = 0; p < store_.size(); ++p) {
             history_type& h = store_[p];
+            stored.normal += h.stored.normal;
+            stored.tangential += h.stored.tangential;
             if (!h.evaluated) continue;
             h.evaluated = false;
             if (!into_ledger) continue;
@@ -494,20 +497,7 @@ private:
             l.dissipated.snaps += h.step.snap;
             l.dissipated.retouches += h.step.retouch;
         }
-    }
-
-    void book_contacts() {
-        collect_contact_books(true);
-        ledger_.stored = stored_contact_energy();
-    }
-
-    ContactEnergy<T> stored_contact_energy() const {
-        ContactEnergy<T> e;
-        for (std::size_t p = 0; p < store_.size(); ++p) {
-            e.normal += store_[p].stored.normal;
-            e.tangential += store_[p].stored.tangential;
-        }
-        return e;
+        return stored;
     }
 
     [[noreturn]] void fail(const FailureReport& report) const { throw SimulationFailure(report, step_); }
