@@ -4,12 +4,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "powdem/cell/affine_deformation.hpp"
@@ -329,4 +332,44 @@ TEMPLATE_TEST_CASE("for_each_pair and for_each_pair_entry visit every listed pai
         seen.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
     });
     REQUIRE(seen == std::vector<IndexPair>{{0, 1}, {0, 2}, {1, 2}});
+}
+
+TEMPLATE_TEST_CASE("Under affine shear the rebuild bound lies between the exact spectral norm and twice its excess",
+                   "[neighbour]", float, double) {
+    // displacement_bound with u = 0 is (g - 1) c_max, g an upper bound of ||F^-1||_2. Its
+    // reference here is ||F^-1||_2 from a singular value decomposition; the list's own bound is
+    // exact for stretches along the axes and at most doubles g - 1 in shear (verlet_list.hpp).
+    using T = TestType;
+    Scene<T> s = powdem_test::random_scene<T>("dense", 23, 200, 0.6, 1.0, 1.0, powdem_test::cube_shape());
+    const T skin = T(0.2);
+    const T range = T(0.1);
+    VerletList<T> list(skin, range);
+    REQUIRE(list.update(s.cell, s.x(), s.r()).rebuilt);
+    const Matrix3<T> reference_cell = s.cell.matrix();
+    const T c_max = T(2) * T(1) + range;  // 2 r_max + interaction range (monosize r = 1)
+    Matrix3<T> shear = Matrix3<T>::Zero();
+    shear(0, 1) = T(1e-3);  // simple shear, strain 1e-3 per step
+    Matrix3<T> stretch = Matrix3<T>::Zero();
+    stretch.diagonal() << T(-1e-3), T(5e-4), T(2e-4);
+    for (const auto& [name, l] : {std::pair{"shear", shear}, std::pair{"stretch", stretch}}) {
+        Scene<T> moved = s;
+        for (int step = 1; step <= 20; ++step) {
+            REQUIRE(powdem::deform(moved.cell, std::span<Vector3<T>>(moved.positions), l, T(1)) ==
+                    powdem::CellStatus::ok);
+            const Matrix3<T> g = reference_cell * moved.cell.inverse_matrix();
+            const T exact = (std::max(T(1), Eigen::JacobiSVD<Matrix3<T>>(g).singularValues()[0]) - T(1)) * c_max;
+            const T bound = list.displacement_bound(moved.cell, moved.x());
+            // Rounding: the affine motion leaves u of a few ulps of the cell size (~10) per
+            // particle, and g is a product of rounded matrices.
+            const T tol = T(256) * std::numeric_limits<T>::epsilon() * T(10);
+            INFO(name << ", step " << step << ": bound " << bound << ", exact " << exact);
+            REQUIRE(bound >= exact - tol);
+            if (std::string(name) == "stretch") {
+                REQUIRE(bound <= exact + tol);
+            } else {
+                REQUIRE(bound <= T(2) * exact + tol);
+                REQUIRE(bound > T(1.5) * exact);  // in shear the bound is the looser one
+            }
+        }
+    }
 }

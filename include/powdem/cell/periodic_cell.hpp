@@ -63,8 +63,10 @@ public:
     // Throws invalid_parameter unless every entry is finite and det(cell_matrix) > 0 (a
     // right-handed, non-degenerate parallelepiped).
     explicit PeriodicCell(const Matrix3<T>& cell_matrix) {
+        // The entry's name is built only for the message: a valid cell costs no strings.
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c) {
+                if (std::isfinite(cell_matrix(r, c))) continue;
                 require_in_range("cell_matrix(" + std::to_string(r) + "," + std::to_string(c) + ")",
                                  cell_matrix(r, c), -std::numeric_limits<T>::infinity(), Bound::open,
                                  std::numeric_limits<T>::infinity(), Bound::open);

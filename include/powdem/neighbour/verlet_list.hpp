@@ -26,8 +26,8 @@
 // d0 = H0 (S0_j + m_j - S0_i - m_i + n) obey exactly
 //     d = F d0 + u_j - u_i,   so   |d0| <= ||G|| (|d| + |u_i| + |u_j|).
 // A pair interacting now (|d| <= c_ij = r_i + r_j + range) was listed if |d0| <= c_ij + skin, which
-// holds for all pairs when, with g = max(||G||_2, 1), c_max = 2 r_max + range and u1 >= u2 the two
-// largest |u_i|,
+// holds for all pairs when, with g = max(||G||_2, 1) (or any upper bound of it), c_max = 2 r_max +
+// range and u1 >= u2 the two largest |u_i|,
 //     (g - 1) c_max + g (u1 + u2) <= skin
 // (|d0| <= g (c_ij + u1 + u2) <= c_ij + skin; the left side grows with c_ij since g >= 1, so the
 // pair of the two largest spheres is the worst case).
@@ -59,7 +59,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/SVD>
 
 #include "powdem/cell/detail/round_nearest.hpp"
 #include "powdem/cell/periodic_cell.hpp"
@@ -233,7 +232,7 @@ public:
         const T u1 = std::sqrt(all.u1);
         const T u2 = std::sqrt(all.u2);
         const Matrix3<T> g = reference_cell_ * h_inv;  // G = H0 H^-1 = F^-1
-        const T g_norm = std::max(T(1), Eigen::JacobiSVD<Matrix3<T>>(g).singularValues()[0]);
+        const T g_norm = std::max(T(1), spectral_norm_bound(g));
         return (g_norm - T(1)) * max_interaction_ + g_norm * (u1 + u2);
     }
 
@@ -262,6 +261,26 @@ public:
     const Eigen::Vector3i& bin_counts() const noexcept { return bins_.bin_counts(); }
 
 private:
+    // An upper bound of ||G||_2: sqrt(||G||_1 ||G||_inf) (Hoelder). It equals ||G||_2 for a
+    // diagonal G, which is every path that stretches the cell along its axes (the isostatic and
+    // closed-die experiments), and at most doubles ||G||_2 - 1 in simple shear, which only
+    // rebuilds a little sooner. A singular value decomposition would give ||G||_2 itself, but
+    // instantiating Eigen's JacobiSVD cost a unit that builds one Simulation 0.5 s of its ~9 s
+    // (benchmarks/compile_time/RESULTS.md).
+    static T spectral_norm_bound(const Matrix3<T>& g) noexcept {
+        T column_sum_max = T(0), row_sum_max = T(0);
+        for (int k = 0; k < 3; ++k) {
+            T column = T(0), row = T(0);
+            for (int l = 0; l < 3; ++l) {
+                column += std::abs(g(l, k));
+                row += std::abs(g(k, l));
+            }
+            column_sum_max = std::max(column_sum_max, column);
+            row_sum_max = std::max(row_sum_max, row);
+        }
+        return std::sqrt(column_sum_max * row_sum_max);
+    }
+
     // The two largest squared displacements of a block of particles (displacement_bound).
     struct TopTwo {
         T u1 = T(0), u2 = T(0);

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "powdem/cell/periodic_cell.hpp"
@@ -57,6 +58,17 @@ inline constexpr T random_sequential_addition_limit = T(0.38);
 
 namespace detail {
 
+// Orders (value, species) pairs by value, largest first, and equal values by species: the order a
+// stable sort by value would give a list built species by species. The packing's only sort: each
+// std::sort or std::stable_sort instantiation is a few kB of code that every unit building a
+// packing compiles (benchmarks/compile_time/RESULTS.md).
+template <Real T>
+struct LargerFirst {
+    bool operator()(const std::pair<T, std::uint32_t>& a, const std::pair<T, std::uint32_t>& b) const noexcept {
+        return a.first > b.first || (a.first == b.first && a.second < b.second);
+    }
+};
+
 // Assigns species so that each one's solid volume tracks its target fraction: particles in a
 // seeded random order go, one by one, to the species furthest below its target volume.
 template <Real T>
@@ -95,15 +107,15 @@ std::vector<std::size_t> species_counts(const PackingRequest<T>& request) {
     T total = T(0);
     for (std::size_t s = 0; s < k; ++s) total += weight[s] = request.species_volume_fractions[s] / request.species_radii[s].mean_cube();
     std::vector<std::size_t> counts(k);
-    std::vector<std::pair<T, std::size_t>> remainder;
+    std::vector<std::pair<T, std::uint32_t>> remainder;  // (fractional part, species)
     std::size_t assigned = 0;
     for (std::size_t s = 0; s < k; ++s) {
         const T exact = T(request.particles) * weight[s] / total;
         counts[s] = static_cast<std::size_t>(std::floor(exact));
         assigned += counts[s];
-        remainder.emplace_back(exact - std::floor(exact), s);
+        remainder.emplace_back(exact - std::floor(exact), static_cast<std::uint32_t>(s));
     }
-    std::stable_sort(remainder.begin(), remainder.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::sort(remainder.begin(), remainder.end(), LargerFirst<T>{});
     for (std::size_t j = 0; assigned < request.particles; ++j, ++assigned) ++counts[remainder[j % k].second];
     return counts;
 }
@@ -141,26 +153,28 @@ template <Real T>
 
     std::mt19937_64 rng(request.seed);
     std::uniform_real_distribution<T> unit(T(0), T(1));
-    std::vector<T> radii;
-    std::vector<std::uint32_t> species_of;  // per_species: the species of radii[i]
+    // (radius, species), placed largest first: that is where sequential addition fails. Without
+    // per-species distributions the species are assigned after placement (species 0 until then).
+    std::vector<std::pair<T, std::uint32_t>> drawn;
     T largest_radius = request.radii.max_radius;
     if (!per_species) {
-        radii = request.radii.draw(request.particles, rng);
-        // Place the largest first: it is where sequential addition fails.
-        std::sort(radii.begin(), radii.end(), std::greater<T>());
+        for (const T r : request.radii.draw(request.particles, rng)) drawn.emplace_back(r, 0u);
     } else {
         const std::vector<std::size_t> counts = detail::species_counts(request);
-        std::vector<std::pair<T, std::uint32_t>> drawn;
         largest_radius = T(0);
         for (std::size_t s = 0; s < counts.size(); ++s) {
             for (const T r : request.species_radii[s].draw(counts[s], rng)) drawn.emplace_back(r, static_cast<std::uint32_t>(s));
             largest_radius = std::max(largest_radius, request.species_radii[s].max_radius);
         }
-        std::stable_sort(drawn.begin(), drawn.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-        for (const auto& [r, s] : drawn) {
-            radii.push_back(r);
-            species_of.push_back(s);
-        }
+    }
+    std::sort(drawn.begin(), drawn.end(), detail::LargerFirst<T>{});
+    std::vector<T> radii;
+    std::vector<std::uint32_t> species_of;  // per_species: the species of radii[i]
+    radii.reserve(drawn.size());
+    species_of.reserve(drawn.size());
+    for (const auto& [r, s] : drawn) {
+        radii.push_back(r);
+        species_of.push_back(s);
     }
     T solid = T(0);
     for (const T r : radii) solid += T(4) / T(3) * std::numbers::pi_v<T> * r * r * r;
@@ -169,7 +183,9 @@ template <Real T>
     packing.positions.reserve(radii.size());
 
     // A uniform bin grid of width >= the largest diameter: overlaps are checked against the
-    // 27 neighbouring bins only. Fewer than 3 bins per side: check everything.
+    // 27 neighbouring bins only. Fewer than 3 bins per side: check every bin, each once. One loop
+    // over a list of bins, not three nested ones: GCC unrolls the nested form 27 times, with the
+    // minimum image inlined in each copy, and the unit that builds a packing compiles it all.
     const T max_diameter = T(2) * largest_radius;
     const int bins = std::max(1, static_cast<int>(std::floor(side / max_diameter)));
     std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(bins) * bins * bins);
@@ -180,29 +196,27 @@ template <Real T>
         const int bz = wrap(std::min(bins - 1, static_cast<int>(s[2] * bins)) + dz);
         return static_cast<std::size_t>((bx * bins + by) * bins + bz);
     };
-    const int reach = bins >= 3 ? 1 : 0;
+    std::vector<std::size_t> nearby;  // the bins a candidate is checked against
     for (std::size_t i = 0; i < radii.size(); ++i) {
         bool placed = false;
         for (std::size_t attempt = 0; attempt < request.attempts_per_particle && !placed; ++attempt) {
             const Vector3<T> s(unit(rng), unit(rng), unit(rng));
             const Vector3<T> x = packing.cell.to_cartesian(s);
-            auto overlaps_any = [&](std::uint32_t j) {
-                const T gap = packing.cell.minimum_image(packing.positions[j] - x).norm() - (radii[i] + radii[j]);
-                return gap < T(0);
-            };
-            bool clear = true;
-            if (reach == 0) {
-                for (std::uint32_t j = 0; j < packing.positions.size() && clear; ++j) clear = !overlaps_any(j);
+            nearby.clear();
+            if (bins >= 3) {
+                for (int d = 0; d < 27; ++d) nearby.push_back(bin_index(s, d / 9 - 1, d / 3 % 3 - 1, d % 3 - 1));
             } else {
-                for (int dx = -1; dx <= 1 && clear; ++dx)
-                    for (int dy = -1; dy <= 1 && clear; ++dy)
-                        for (int dz = -1; dz <= 1 && clear; ++dz)
-                            for (const std::uint32_t j : grid[bin_index(s, dx, dy, dz)]) {
-                                if (overlaps_any(j)) {
-                                    clear = false;
-                                    break;
-                                }
-                            }
+                for (std::size_t b = 0; b < grid.size(); ++b) nearby.push_back(b);
+            }
+            bool clear = true;
+            for (std::size_t b = 0; b < nearby.size() && clear; ++b) {
+                for (const std::uint32_t j : grid[nearby[b]]) {
+                    const T gap = packing.cell.minimum_image(packing.positions[j] - x).norm() - (radii[i] + radii[j]);
+                    if (gap < T(0)) {
+                        clear = false;
+                        break;
+                    }
+                }
             }
             if (clear) {
                 grid[bin_index(s, 0, 0, 0)].push_back(static_cast<std::uint32_t>(i));
