@@ -177,6 +177,10 @@ TEMPLATE_TEST_CASE("A failed deformation reports a status and changes neither ce
     Matrix3<T> bad = Matrix3<T>::Zero();
     bad(1, 2) = std::numeric_limits<T>::infinity();
     REQUIRE(powdem::deform(cell, std::span<Vector3<T>>(x), bad, T(1)) == powdem::CellStatus::non_finite);
+    Matrix3<T> not_a_number = Matrix3<T>::Zero();  // NaN off the diagonal: the exponential's norm sees it
+    not_a_number(2, 0) = std::numeric_limits<T>::quiet_NaN();
+    REQUIRE(std::isnan(powdem::detail::max_abs_row_sum(not_a_number)));
+    REQUIRE(powdem::deform(cell, std::span<Vector3<T>>(x), not_a_number, T(1)) == powdem::CellStatus::non_finite);
     // Forward Euler with L dt = -2 I inverts the cell: det(I - 2 I) = -1.
     const Matrix3<T> crush = Matrix3<T>::Identity() * T(-2);
     REQUIRE(powdem::deform(cell, std::span<Vector3<T>>(x), crush, T(1), DeformationScheme::forward_euler) ==

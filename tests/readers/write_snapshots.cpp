@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "powdem/contact/contact_model.hpp"

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <random>
 
 #include <Eigen/Geometry>
 
@@ -75,4 +76,17 @@ TEST_CASE("Without rotations no rotational state is stored and the spin stays ze
     REQUIRE_FALSE(sim.particles().has_rotations());
     REQUIRE(sim.particles().angular_velocity.capacity() == 0);
     REQUIRE(sim.particles().torque.capacity() == 0);
+}
+
+TEST_CASE("powdem::cross is Eigen's cross product to the bit", "[simulation]") {
+    // The engine's torques and spins use core/types.hpp's cross (so that it need not include
+    // <Eigen/Geometry>); it must do Eigen's arithmetic exactly, or rotating runs would change.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1e3, 1e3);
+    for (int k = 0; k < 1000; ++k) {
+        const Vector3<double> a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+        REQUIRE(cross<double>(a, b) == a.cross(b));
+        const Vector3<float> af = a.cast<float>(), bf = b.cast<float>();
+        REQUIRE(cross<float>(af, bf) == af.cross(bf));
+    }
 }

@@ -157,7 +157,7 @@ public:
 
     // w_k = 1 / |row k of H^-1|: the distance between the faces spanned by the other two edges.
     const Vector3<T>& perpendicular_widths() const noexcept { return widths_; }
-    T min_perpendicular_width() const noexcept { return widths_.minCoeff(); }
+    T min_perpendicular_width() const noexcept { return std::min({widths_[0], widths_[1], widths_[2]}); }
 
     // A cutoff c is hosted exactly iff 0 <= c < w_min / 2 (strict: at equality a pair could have
     // two images at the cutoff distance).

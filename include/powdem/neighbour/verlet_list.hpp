@@ -298,7 +298,8 @@ private:
     // Positions carry an absolute rounding error of a few ulps of the cell size, and the list was
     // built from rounded distances: keep that much of the skin in reserve.
     T rounding_allowance(const PeriodicCell<T>& cell) const noexcept {
-        const T scale = cell.matrix().cwiseAbs().sum() + list_cutoff();
+        T scale = list_cutoff();
+        for (int k = 0; k < 9; ++k) scale += std::abs(cell.matrix()(k));
         return T(32) * std::numeric_limits<T>::epsilon() * scale;
     }
 

@@ -20,7 +20,12 @@ public:
     /// `virial` (= V sigma = sum b g^T, g the force on a contact's second particle) over the step
     /// and the velocity gradient L held over it: the work -g . L b summed, i.e. -V^T : L dt.
     void add_stress_power(const Matrix3<T>& virial, const Matrix3<T>& velocity_gradient, T dt) noexcept {
-        external_work_ -= (virial.transpose().cwiseProduct(velocity_gradient)).sum() * dt;
+        // Plain loops: the one-line Eigen reduction instantiated some forty Eigen functions.
+        T power = T(0);
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) power += virial(c, r) * velocity_gradient(r, c);
+        }
+        external_work_ -= power * dt;
     }
 
     /// Sets the energy at the start: kinetic plus stored elastic energy (J), and the rounding floor.

@@ -13,8 +13,6 @@
 #include <cstdint>
 #include <vector>
 
-#include <Eigen/Geometry>  // cross products of the optional rotations
-
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/contact/contact_history.hpp"
 #include "powdem/contact/contact_model.hpp"
@@ -287,7 +285,7 @@ private:
             const Vector3<T> normal(s.law.normal_x[k], s.law.normal_y[k], s.law.normal_z[k]);
             const T arm_i = r[i] - s.law.overlap[k] / T(2);
             const T arm_j = r[j] - s.law.overlap[k] / T(2);
-            const Vector3<T> spin = (arm_i * particles.angular_velocity[i] + arm_j * particles.angular_velocity[j]).cross(normal);
+            const Vector3<T> spin = cross<T>(arm_i * particles.angular_velocity[i] + arm_j * particles.angular_velocity[j], normal);
             s.relative_x[k] += spin[0];
             s.relative_y[k] += spin[1];
             s.relative_z[k] += spin[2];
@@ -351,7 +349,7 @@ private:
             if constexpr (Model::has_tangential) {
                 const Vector3<T> normal(s.law.normal_x[k], s.law.normal_y[k], s.law.normal_z[k]);
                 const Vector3<T> moment =
-                    normal.cross(Vector3<T>(s.law.tangential_x[k], s.law.tangential_y[k], s.law.tangential_z[k]));
+                    cross<T>(normal, Vector3<T>(s.law.tangential_x[k], s.law.tangential_y[k], s.law.tangential_z[k]));
                 const T keep = s.law.touching[k] > T(0) ? T(1) : T(0);
                 pair_torque_first_[p] = keep * (r[first[p]] - s.law.overlap[k] / T(2)) * moment;
                 pair_torque_second_[p] = keep * (r[second[p]] - s.law.overlap[k] / T(2)) * moment;

@@ -2,6 +2,7 @@
 // exp(A) - I for a 3x3 matrix, accurate when A is tiny (a velocity gradient times a time step,
 // often 1e-10 or less): forming I + (...) first would round the increment away.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,9 +12,17 @@
 
 namespace powdem::detail {
 
+// ||a||_inf, NaN if an entry is NaN. Plain loops: the rowwise Eigen expression instantiated some
+// fifty Eigen functions for this one line (benchmarks/compile_time/RESULTS.md).
 template <Real T>
 T max_abs_row_sum(const Matrix3<T>& a) noexcept {
-    return a.cwiseAbs().rowwise().sum().maxCoeff();
+    T largest = T(0);
+    for (int r = 0; r < 3; ++r) {
+        const T row = std::abs(a(r, 0)) + std::abs(a(r, 1)) + std::abs(a(r, 2));
+        if (std::isnan(row)) return row;
+        largest = std::max(largest, row);
+    }
+    return largest;
 }
 
 // Returns exp(a) - I. Diagonal input: exact per entry via expm1. Otherwise scaling and squaring:
@@ -43,12 +52,17 @@ Matrix3<T> expm1(const Matrix3<T>& a) noexcept {
     Matrix3<T> sum = scaled;
     // ||scaled|| <= 1/2, so term k is below 2^-k / k!: 30 terms reach any precision.
     for (int k = 2; k <= 30; ++k) {
-        term = (term * scaled) / T(k);
+        term = term * scaled;  // products evaluate into a temporary first: no aliasing
+        term /= T(k);
         const T term_norm = max_abs_row_sum(term);
         sum += term;
         if (term_norm <= std::numeric_limits<T>::epsilon() * max_abs_row_sum(sum)) break;
     }
-    for (int i = 0; i < squarings; ++i) sum = T(2) * sum + sum * sum;
+    for (int i = 0; i < squarings; ++i) {  // E <- 2E + E^2, in the simplest Eigen operations
+        const Matrix3<T> square = sum * sum;
+        sum *= T(2);
+        sum += square;
+    }
     return sum;
 }
 
