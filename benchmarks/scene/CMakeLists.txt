@@ -13,3 +13,15 @@ add_executable(powdem_scene_bench scene_bench.cpp)
 target_link_libraries(powdem_scene_bench PRIVATE powdem::powdem CLI11::CLI11 nlohmann_json::nlohmann_json)
 list(APPEND _targets powdem_scene_bench)
 set(_targets "${_targets}" PARENT_SCOPE)
+
+# A small run of --checkpoint-cost (label example): the benchmark itself fails if the restored
+# state's checksum differs from the saved one. 200 particles compacted to 0.36 take about a second.
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  set(_cost_dir "${CMAKE_CURRENT_BINARY_DIR}/checkpoint-cost")
+  file(MAKE_DIRECTORY "${_cost_dir}")
+  add_test(NAME powdem_scene_bench_checkpoint_cost
+           COMMAND powdem_scene_bench --particles 200 --density 0.36 --law adhesive --steps 20 --warmup 0
+                   --cache-dir "" --checkpoint-cost "${_cost_dir}")
+  set_tests_properties(powdem_scene_bench_checkpoint_cost PROPERTIES LABELS example TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "# checkpoint: B/particle")
+endif()

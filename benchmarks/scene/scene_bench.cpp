@@ -4,6 +4,7 @@
 //
 //   powdem_scene_bench --particles N --density D --law hertz|adhesive --threads T --steps S
 //                      [--warmup W] [--seed K] [--json FILE] [--cache-dir DIR] [--energy]
+//                      [--checkpoint-cost DIR]
 //
 // The scene (peers' lmp_bench.in / lmp_compress.in): monosize spheres d = 300 um, E = 70 GPa,
 // nu = 0.3, rho = 2700 kg/m^3, no mass scaling, fixed dt = 2e-8 s, neighbour skin 0.1 d, triply
@@ -28,10 +29,14 @@
 // Reported: microseconds per particle-step and nanoseconds per contact-step (wall time of the S
 // timed steps only), coordination Z and mean (Love-Weber) pressure at the end, threads,
 // neighbour rebuilds in the timed steps, peak RSS (VmHWM) per particle, and the machine.
+// --checkpoint-cost DIR adds what a checkpoint of the final state costs, written in DIR: bytes per
+// particle and microseconds per particle to capture the state, encode and write it (atomically,
+// synced to the disk), read and verify it, and restore it into a new Simulation; the best of 3.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -75,6 +80,7 @@ struct Options {
     std::string json_path;
     std::string cache_dir;
     bool energy = false;
+    std::string checkpoint_dir;  // --checkpoint-cost: where the measured checkpoint is written
 };
 
 Material<T> material_of(const std::string& law) {
@@ -265,12 +271,58 @@ nlohmann::json run_scene(const Options& o) {
                     {"compiler", powdem_scene::compiler()}};
     j["preparation"] = prep;
     j["energy_books"] = o.energy;
+    if (!o.checkpoint_dir.empty()) j["checkpoint"] = checkpoint_cost(o, *sim);
     if constexpr (Sim<Model>::tracks_energy) {
         const auto& l = sim->energy_ledger();
         j["energy"] = {{"cell_work", l.cell_work}, {"residual", l.residual()}, {"damping", l.dissipated.damping},
                        {"friction", l.dissipated.friction}, {"plasticity", l.dissipated.plasticity}};
     }
     return j;
+}
+
+// What one checkpoint of sim costs, per particle (--checkpoint-cost): each phase timed alone, the
+// best of 3 repetitions, and the restored state checked against the original's checksum.
+// Capturing rebuilds the neighbour list (so that the restored run continues alike): its cost counts.
+template <class Model>
+nlohmann::json checkpoint_cost(const Options& o, Sim<Model>& sim) {
+    const std::filesystem::path path = std::filesystem::path(o.checkpoint_dir) / "powdem_scene_bench-cost.ckpt";
+    if (std::filesystem::exists(path)) {
+        throw std::runtime_error("--checkpoint-cost: " + path.string() + " exists; remove it or give another folder");
+    }
+    using clock = std::chrono::steady_clock;
+    auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    double capture = std::numeric_limits<double>::infinity(), write = capture, read = capture, restore = capture;
+    for (int k = 0; k < 3; ++k) {
+        const auto t0 = clock::now();
+        const auto state = sim.capture_state();
+        const auto t1 = clock::now();
+        const std::string expected = state_checksum(sim);  // after the capture's re-numbering
+        save_checkpoint(path, state);
+        const auto t2 = clock::now();
+        auto ck = load_checkpoint<typename Sim<Model>::State>(path);
+        const auto t3 = clock::now();
+        const auto& p = ck.state.particles;
+        auto restored = make_sim<Model>(o, PeriodicCell<T>(ck.state.cell_matrix), p.position, p.radius, p.species);
+        restored->restore_state(ck.state);
+        const auto t4 = clock::now();
+        if (state_checksum(*restored) != expected) {
+            throw std::runtime_error("--checkpoint-cost: the restored state differs from the saved one");
+        }
+        capture = std::min(capture, seconds(t0, t1));
+        write = std::min(write, seconds(t1, t2));
+        read = std::min(read, seconds(t2, t3));
+        restore = std::min(restore, seconds(t3, t4));
+    }
+    const double bytes = static_cast<double>(std::filesystem::file_size(path));
+    std::filesystem::remove(path);
+    const double n = static_cast<double>(o.particles);
+    return {{"bytes_per_particle", bytes / n},
+            {"capture_us_per_particle", capture * 1e6 / n},
+            {"write_us_per_particle", write * 1e6 / n},
+            {"read_us_per_particle", read * 1e6 / n},
+            {"restore_us_per_particle", restore * 1e6 / n},
+            {"total_us_per_particle", (capture + write + read + restore) * 1e6 / n},
+            {"contacts_listed_per_particle", static_cast<double>(sim.neighbours().num_pairs()) / n}};
 }
 
 void print_line(const nlohmann::json& j) {
@@ -284,6 +336,14 @@ void print_line(const nlohmann::json& j) {
                 j["mean_pressure_pa"].get<double>() / 1e6,
                 static_cast<unsigned long long>(j["neighbour_rebuilds"].get<std::uint64_t>()),
                 j["peak_rss_bytes_per_particle"].get<double>(), j["cpu_us_per_particle_step"].get<double>());
+    if (j.contains("checkpoint")) {
+        const auto& c = j["checkpoint"];
+        std::printf("# checkpoint: B/particle  capture  write  read  restore  total (us/particle, best of 3)\n");
+        std::printf("%24.1f  %7.3f  %5.3f  %4.3f  %7.3f  %5.3f\n", c["bytes_per_particle"].get<double>(),
+                    c["capture_us_per_particle"].get<double>(), c["write_us_per_particle"].get<double>(),
+                    c["read_us_per_particle"].get<double>(), c["restore_us_per_particle"].get<double>(),
+                    c["total_us_per_particle"].get<double>());
+    }
 }
 
 }  // namespace
@@ -302,6 +362,9 @@ int main(int argc, char** argv) {
     app.add_option("--json", o.json_path, "write the result as JSON to this file");
     app.add_option("--cache-dir", o.cache_dir, "folder for compacted packings (empty: no cache)");
     app.add_flag("--energy", o.energy, "keep the energy books (EnergyTracking): what they cost");
+    app.add_option("--checkpoint-cost", o.checkpoint_dir,
+                   "also measure a checkpoint of the final state, written in this existing folder")
+        ->check(CLI::ExistingDirectory);
     o.cache_dir = (std::filesystem::temp_directory_path() / "powdem-scene-cache").string();
     CLI11_PARSE(app, argc, argv);
 

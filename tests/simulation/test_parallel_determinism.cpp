@@ -28,21 +28,28 @@ using Model = ContactModel<ElasticPlasticAdhesive<double>, CoulombFriction<doubl
 using Sim = Simulation<Model, LocalDamping<double>>;
 using RotatingSim = Simulation<Model, LocalDamping<double>, true>;
 
-// 800 polydisperse Fig. 3 spheres: about 3500 listed pairs, so the pair loop has two blocks of
-// 2048 entries and the particle loops two blocks of 512, and two threads really share the work.
+// 800 polydisperse Fig. 3 spheres: about 3500 listed pairs during compaction.
 const Packing<double>& packing() {
     static const Packing<double> p = powdem_sim_test::loose_packing(800, 0.35, {0.8e-4, 1.2e-4}, 11);
     return p;
 }
 
+// 2400 of them: over 8000 listed pairs, so the pair loop has at least four blocks of 2048
+// entries and the particle loops four blocks of 512, enough that two threads really share the
+// work (loop_threads, core/parallel.hpp: at least two blocks per thread); the test checks it.
+const Packing<double>& threaded_packing() {
+    static const Packing<double> p = powdem_sim_test::loose_packing(2400, 0.35, {0.8e-4, 1.2e-4}, 11);
+    return p;
+}
+
 template <class S>
-S make(int threads, bool reorder) {
+S make(int threads, bool reorder, const Packing<double>& spheres = packing()) {
     SimulationSettings<double> settings;
     settings.mass_scaling = 100.0;  // a ten times longer step: compaction in a few hundred steps
     settings.threads = threads;
     settings.reorder_particles = reorder;
     return powdem_sim_test::make_simulation<S::rotations>(Model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3}),
-                                                          fig3_material<double>(), packing(), LocalDamping<double>(0.7),
+                                                          fig3_material<double>(), spheres, LocalDamping<double>(0.7),
                                                           settings);
 }
 
@@ -72,8 +79,8 @@ std::size_t count_state(const S& sim, NormalState state) {
 
 TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simulation][parallel]", Sim, RotatingSim) {
     if (!parallel_available) WARN("built without OpenMP: both runs are serial, the test only checks the blocked reductions");
-    TestType one = make<TestType>(1, false);
-    TestType two = make<TestType>(2, false);
+    TestType one = make<TestType>(1, false, threaded_packing());
+    TestType two = make<TestType>(2, false, threaded_packing());
     REQUIRE(two.threads() == (parallel_available ? 2 : 1));
     run_scene(one);
     run_scene(two);
@@ -85,6 +92,13 @@ TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simu
     REQUIRE(one.neighbours().build_count() > 2);
     REQUIRE(count_state(one, NormalState::unloading) > 100);
     REQUIRE(one.contacts().count_active() > 300);
+    // Both loops of the step ran on two threads (with OpenMP), not serially for want of work.
+    using Pass = PairForcePass<Model, TestType::rotations>;
+    const std::size_t pair_blocks = block_count(two.neighbours().num_pairs(), Pass::pair_block);
+    const std::size_t particle_blocks = block_count(two.particles().size(), Pass::particle_block);
+    INFO("pair blocks " << pair_blocks << ", particle blocks " << particle_blocks);
+    REQUIRE(loop_threads(two.threads(), pair_blocks) == two.threads());
+    REQUIRE(loop_threads(two.threads(), particle_blocks) == two.threads());
 
     REQUIRE(two.step_count() == one.step_count());
     CHECK(same_bits(one.particles().position, two.particles().position));
@@ -147,4 +161,17 @@ TEST_CASE("A model without friction or adhesion stores and computes nothing for 
     INFO("listed pairs " << sim.neighbours().num_pairs());
     REQUIRE(sim.neighbours().num_pairs() > 0);
     CHECK(sim.contacts().storage_bytes() == 0);
+}
+
+TEST_CASE("A loop gets at most one thread per two blocks of work", "[simulation][parallel]") {
+    // core/parallel.hpp: below two blocks per thread, starting the threads cost more than they
+    // saved (docs/performance.md, "Threads").
+    REQUIRE(loop_threads(2, 0) == 1);
+    REQUIRE(loop_threads(2, 1) == 1);
+    REQUIRE(loop_threads(2, 3) == 1);
+    REQUIRE(loop_threads(2, 4) == 2);
+    REQUIRE(loop_threads(2, 1000) == 2);
+    REQUIRE(loop_threads(8, 9) == 4);
+    REQUIRE(loop_threads(1, 1000) == 1);
+    REQUIRE(loop_threads(0, 1000) == 1);  // an unresolved request never means "none"
 }

@@ -37,9 +37,20 @@ inline constexpr bool parallel_available = false;
     return (n + block_size - 1) / block_size;
 }
 
-// Calls body(block, begin, end) for every block of [0, n), blocks statically shared among
-// `threads` threads (1: serially, no OpenMP region). body must not throw: an exception cannot
-// leave an OpenMP region, so hot loops record a status instead (docs/style.md).
+// A loop runs on at most one thread per this many blocks: below it, starting and joining the
+// threads costs more than they save, and a small scene ran slower on 2 threads than on 1
+// (docs/performance.md, "Threads"). The bits do not depend on it: the blocks stay the same.
+inline constexpr std::size_t min_blocks_per_thread = 2;
+
+// The threads a loop of `blocks` blocks uses when `threads` are allowed.
+[[nodiscard]] constexpr int loop_threads(int threads, std::size_t blocks) noexcept {
+    const std::size_t useful = std::max<std::size_t>(1, blocks / min_blocks_per_thread);
+    return threads < 1 ? 1 : static_cast<int>(std::min(static_cast<std::size_t>(threads), useful));
+}
+
+// Calls body(block, begin, end) for every block of [0, n), blocks statically shared among up to
+// `threads` threads (loop_threads; 1: serially, no OpenMP region). body must not throw: an
+// exception cannot leave an OpenMP region, so hot loops record a status instead (docs/style.md).
 template <class Body>
 void parallel_blocks(std::size_t n, std::size_t block_size, int threads, Body&& body) noexcept {
     const std::size_t blocks = block_count(n, block_size);
@@ -48,9 +59,9 @@ void parallel_blocks(std::size_t n, std::size_t block_size, int threads, Body&& 
         body(b, begin, std::min(n, begin + block_size));
     };
 #if defined(_OPENMP)
-    if (threads > 1 && blocks > 1) {
+    if (const int used = loop_threads(threads, blocks); used > 1) {
         const long count = static_cast<long>(blocks);
-#pragma omp parallel for num_threads(threads) schedule(static)
+#pragma omp parallel for num_threads(used) schedule(static)
         for (long b = 0; b < count; ++b) one(static_cast<std::size_t>(b));
         return;
     }

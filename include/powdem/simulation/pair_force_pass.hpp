@@ -61,16 +61,20 @@ public:
     /// One thread adds each pair force straight to its particles; several (or rotations, whose
     /// torques are gathered) write per-entry forces and gather them. Both add in the same order.
     /// The direct form saves the buffer's write and scattered read (1.2-1.6x at N = 32000), and
-    /// needs neither the buffer nor the layout's incidence lists.
-    [[nodiscard]] static constexpr bool direct_scatter(int threads) noexcept { return threads == 1 && !Rotations; }
+    /// needs neither the buffer nor the layout's incidence lists. "One thread" is what the pair
+    /// loop really uses (loop_threads, core/parallel.hpp): a small list runs serially whatever
+    /// `threads` allows.
+    [[nodiscard]] static constexpr bool direct_scatter(int threads, std::size_t pairs) noexcept {
+        return loop_threads(threads, block_count(pairs, pair_block)) == 1 && !Rotations;
+    }
 
     /// Rebuilds the per-entry layout and buffers after a neighbour build. Returns
     /// PairLayout::no_entry, or an entry whose image is not one of the 27 nearest.
     std::size_t rebuild(const VerletList<T>& list, const PeriodicCell<T>& cell, const Particles<T>& particles,
                         int threads) {
-        const bool gathered = !direct_scatter(threads);
-        const std::size_t bad = layout_.build(list, cell, particles.position, gathered);
         const std::size_t pairs = list.num_pairs();
+        const bool gathered = !direct_scatter(threads, pairs);
+        const std::size_t bad = layout_.build(list, cell, particles.position, gathered);
         if (gathered) pair_force_.resize(pairs);
         if constexpr (Rotations) {
             pair_torque_first_.resize(pairs);
@@ -89,7 +93,7 @@ public:
     /// ratio above max_overlap_ratio, reduced in block order. gather_and_kick() completes it.
     PairBlockSums<T> evaluate(const PairForceInputs<Model>& in, T max_overlap_ratio, int threads) {
         const std::size_t pairs = in.list.num_pairs();
-        const bool direct = direct_scatter(threads);
+        const bool direct = direct_scatter(threads, pairs);
         if (direct) std::fill(in.particles.force.begin(), in.particles.force.end(), Vector3<T>::Zero());
         parallel_blocks(pairs, pair_block, direct ? 1 : threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
             pair_blocks_[b] = block_forces(in, begin, end, direct, max_overlap_ratio);
@@ -115,7 +119,7 @@ public:
     /// kinetic energy (1/2) sum m v^2 (+ I w^2); kick_dt = 0: no kick, 0.
     template <Damping<T> D>
     T gather_and_kick(const VerletList<T>& list, Particles<T>& particles, T kick_dt, const D& damping, int threads) noexcept {
-        const bool gather = !direct_scatter(threads);
+        const bool gather = !direct_scatter(threads, list.num_pairs());
         const T half = kick_dt / T(2);
         const std::size_t* rows = list.offsets().data();
         const std::size_t* inc_offsets = layout_.incidence_offsets().data();
