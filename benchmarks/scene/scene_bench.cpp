@@ -122,13 +122,18 @@ std::filesystem::path cache_path(const Options& o) {
     return std::filesystem::path(o.cache_dir) / name;
 }
 
+// A new simulation in the saved state.
+template <class Model>
+std::unique_ptr<Sim<Model>> restored(const Options& o, const typename Sim<Model>::State& state) {
+    const auto& p = state.particles;
+    auto sim = make_sim<Model>(o, PeriodicCell<T>(state.cell_matrix), p.position, p.radius, p.species);
+    sim->restore_state(state);
+    return sim;
+}
+
 template <class Model>
 std::unique_ptr<Sim<Model>> load_cached(const Options& o, const std::filesystem::path& path) {
-    auto ck = load_checkpoint<typename Sim<Model>::State>(path);
-    const auto& p = ck.state.particles;
-    auto sim = make_sim<Model>(o, PeriodicCell<T>(ck.state.cell_matrix), p.position, p.radius, p.species);
-    sim->restore_state(ck.state);
-    return sim;
+    return restored<Model>(o, load_checkpoint<typename Sim<Model>::State>(path).state);
 }
 
 template <class Model>
@@ -301,11 +306,9 @@ nlohmann::json checkpoint_cost(const Options& o, Sim<Model>& sim) {
         const auto t2 = clock::now();
         auto ck = load_checkpoint<typename Sim<Model>::State>(path);
         const auto t3 = clock::now();
-        const auto& p = ck.state.particles;
-        auto restored = make_sim<Model>(o, PeriodicCell<T>(ck.state.cell_matrix), p.position, p.radius, p.species);
-        restored->restore_state(ck.state);
+        const auto copy = restored<Model>(o, ck.state);
         const auto t4 = clock::now();
-        if (state_checksum(*restored) != expected) {
+        if (state_checksum(*copy) != expected) {
             throw std::runtime_error("--checkpoint-cost: the restored state differs from the saved one");
         }
         capture = std::min(capture, seconds(t0, t1));

@@ -60,6 +60,7 @@
 
 #include <Eigen/Core>
 
+#include "powdem/cell/detail/matrix_exponential.hpp"  // max_abs_row_sum
 #include "powdem/cell/detail/round_nearest.hpp"
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/core/error.hpp"
@@ -268,17 +269,8 @@ private:
     // instantiating Eigen's JacobiSVD cost a unit that builds one Simulation 0.5 s of its ~9 s
     // (benchmarks/compile_time/RESULTS.md).
     static T spectral_norm_bound(const Matrix3<T>& g) noexcept {
-        T column_sum_max = T(0), row_sum_max = T(0);
-        for (int k = 0; k < 3; ++k) {
-            T column = T(0), row = T(0);
-            for (int l = 0; l < 3; ++l) {
-                column += std::abs(g(l, k));
-                row += std::abs(g(k, l));
-            }
-            column_sum_max = std::max(column_sum_max, column);
-            row_sum_max = std::max(row_sum_max, row);
-        }
-        return std::sqrt(column_sum_max * row_sum_max);
+        const Matrix3<T> g_transposed = g.transpose();  // ||G||_1 = ||G^T||_inf
+        return std::sqrt(detail::max_abs_row_sum(g_transposed) * detail::max_abs_row_sum(g));
     }
 
     // The two largest squared displacements of a block of particles (displacement_bound).
