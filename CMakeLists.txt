@@ -172,6 +172,13 @@ if(POWDEM_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(fuzz)
 endif()
+# pair_style powdem for LAMMPS (integrations/lammps): the plugin, and with the tests its checks
+# (label lammps), when given a LAMMPS build. Needs MPI.
+set(POWDEM_LAMMPS_PREFIX "" CACHE PATH
+    "Install prefix of a LAMMPS build (integrations/lammps/build-lammps --print-prefix); empty: no LAMMPS plugin")
+if(POWDEM_LAMMPS_PREFIX)
+  add_subdirectory(integrations/lammps)
+endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   set(_powdem_docs OFF)
@@ -179,6 +186,6 @@ if(PROJECT_IS_TOP_LEVEL)
     set(_powdem_docs ON)
   endif()
   message(STATUS "powdem ${PROJECT_VERSION}: tests=${POWDEM_BUILD_TESTS} examples=${POWDEM_BUILD_EXAMPLES} "
-                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} fuzzers=${POWDEM_BUILD_FUZZERS} docs=${_powdem_docs} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
+                 "benchmarks=${POWDEM_BUILD_BENCHMARKS} fuzzers=${POWDEM_BUILD_FUZZERS} docs=${_powdem_docs} lammps=${POWDEM_LAMMPS_PREFIX} openmp=${POWDEM_USES_OPENMP} sanitize=${POWDEM_SANITIZE} werror=${POWDEM_WERROR} "
                  "build type=${CMAKE_BUILD_TYPE}")
 endif()

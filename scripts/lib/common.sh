@@ -91,7 +91,7 @@ powdem_build() {
   cmake --build "$dir" --parallel "$POWDEM_JOBS" "${targets[@]}"
 }
 
-# The main Release build tree, shared by scripts/test and scripts/demo.
+# The main Release build tree, shared by scripts/test and scripts/demo; extra arguments go to cmake.
 powdem_configure_main() {
-  powdem_configure "$POWDEM_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+  powdem_configure "$POWDEM_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@"
 }

@@ -5,10 +5,11 @@
 // parameter, its value and the allowed range, e.g.
 //   powdem: youngs_modulus = -1 is outside the allowed range (0, +inf)
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -33,16 +34,15 @@ enum class Bound { open, closed };
 
 namespace detail {
 
+/// The shortest text that reads back as exactly `value` (std::to_chars): 0.7, not
+/// 0.69999999999999996, so that a message shows the number as the user typed it. +inf and -inf
+/// are signed.
 template <Real T>
 std::string format_value(T value) {
-    std::ostringstream out;
-    out.precision(std::numeric_limits<T>::max_digits10);
-    if (std::isinf(value)) {
-        out << (value > 0 ? "+inf" : "-inf");
-    } else {
-        out << value;
-    }
-    return out.str();
+    if (std::isinf(value)) return value > 0 ? "+inf" : "-inf";
+    std::array<char, 64> text{};
+    const std::to_chars_result r = std::to_chars(text.data(), text.data() + text.size(), value);
+    return std::string(text.data(), r.ptr);
 }
 
 template <Real T>

@@ -1,0 +1,79 @@
+# The LAMMPS checks of pair_style powdem (label lammps; README.md in this folder). Added when
+# powdem's own build is given a LAMMPS build (-DPOWDEM_LAMMPS_PREFIX).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(powdem_lammps_check_two_particle check_two_particle.cpp)
+target_link_libraries(powdem_lammps_check_two_particle PRIVATE powdem::powdem CLI11::CLI11)
+target_compile_options(powdem_lammps_check_two_particle PRIVATE -ffp-contract=off
+                       $<$<BOOL:${POWDEM_PLUGIN_ARCH}>:-march=${POWDEM_PLUGIN_ARCH}>)
+
+set(_lmp "${LAMMPS_PREFIX}/bin/lmp")
+# Each law through the same path, with and without friction, on 1 and 2 ranks (one atom on each:
+# the history crosses ranks at every step), with newton on and off (the two ways LAMMPS's history
+# fix exchanges a pair's history).
+# law | friction | Tsuji restitution | the branches the path must reach
+set(_cases
+  "hertz|0.3|none|elastic,sliding"
+  "hertz|0.3|0.5|elastic,sliding"
+  "elastic_plastic|none|none|plastic,unloading,detached,reformed"
+  "adhesive|0.1|none|plastic,unloading,tensile,detached,reformed,sliding"
+  "adhesive|0.1|0.7|plastic,unloading,tensile,detached,reformed,sliding"
+  "adhesive/consistent|0.1|none|plastic,unloading,tensile,detached,reformed,sliding")
+foreach(_case IN LISTS _cases)
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _law)
+  list(GET _parts 1 _friction)
+  list(GET _parts 2 _restitution)
+  list(GET _parts 3 _expect)
+  string(REPLACE "/" "_" _name "${_law}")
+  if(NOT _restitution STREQUAL "none")
+    string(APPEND _name "_tsuji")
+  endif()
+  foreach(_ranks IN ITEMS 1 2)
+    foreach(_newton IN ITEMS on off)
+      set(_test "lammps/two_particle/${_name}/ranks${_ranks}_newton_${_newton}")
+      add_test(NAME "${_test}"
+               COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_two_particle.sh" "${_lmp}" $<TARGET_FILE:powdemplugin>
+                       $<TARGET_FILE:powdem_lammps_check_two_particle>
+                       "${CMAKE_CURRENT_BINARY_DIR}/two_particle/${_name}_${_ranks}_${_newton}"
+                       ${_ranks} ${_newton} ${_law} ${_friction} ${_restitution} ${_expect})
+      set_tests_properties("${_test}" PROPERTIES LABELS lammps PROCESSORS ${_ranks} TIMEOUT 300)
+    endforeach()
+  endforeach()
+endforeach()
+
+# Bad input: LAMMPS stops with a message naming the keyword, the value and the allowed range.
+# name | units | pair_style arguments | pair_coeff arguments | the message expected
+set(_good "1 1 youngs_modulus 1e11 poisson_ratio 0.3")
+# (In the messages '.' stands for a bracket, a parenthesis or '+': brackets would split a CMake
+# list element and need escaping in a regular expression.)
+set(_bad_cases
+  "poisson_ratio|si|adhesive|1 1 youngs_modulus 1e11 poisson_ratio 0.7|pair_coeff 1 1: powdem: poisson_ratio = 0.7 is outside the allowed range .-1, 0.5."
+  "youngs_modulus|si|hertz|1 1 youngs_modulus -1 poisson_ratio 0.3|pair_coeff 1 1: powdem: youngs_modulus = -1 is outside the allowed range .0, .?inf."
+  "yield_stress|si|adhesive|1 1 youngs_modulus 1e11 poisson_ratio 0.3 yield_stress 0|pair_coeff 1 1: powdem: yield_stress = 0 is outside the allowed range .0, .?inf."
+  "unknown_keyword|si|hertz|1 1 youngs_modulus 1e11 poisson_ratio 0.3 shear 4|pair_coeff 1 1: unknown keyword shear .allowed: youngs_modulus"
+  "friction|si|hertz friction -0.1|${_good}|pair_style powdem: powdem: friction = -0.1 is outside the allowed range .0, .?inf."
+  "restitution|si|hertz damping tsuji 1.5|${_good}|pair_style powdem: powdem: restitution = 1.5 is outside the allowed range .0.001, 1."
+  "law|si|jkr|${_good}|pair_style powdem: normal law jkr is not one of hertz, elastic_plastic, adhesive, adhesive/consistent"
+  "no_friction_law|si|hertz|1 1 youngs_modulus 1e11 poisson_ratio 0.3 friction 0.2|pair_coeff 1 1: friction and stiffness_ratio need a pair_style powdem with friction"
+  "hard_adhesive|si|adhesive|1 1 youngs_modulus 1e11 poisson_ratio 0.3 work_of_adhesion 0.5|pair_coeff 1 1: work_of_adhesion = 0.5 of a hard type .yield_stress inf. is outside the allowed range .0, 0."
+  "units|metal|hertz|${_good}|pair_style powdem requires units si")
+foreach(_case IN LISTS _bad_cases)
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts 1 _units)
+  list(GET _parts 2 _style)
+  list(GET _parts 3 _coeff)
+  list(GET _parts 4 _message)
+  add_test(NAME "lammps/bad_input/${_name}"
+           COMMAND "${_lmp}" -in "${CMAKE_CURRENT_SOURCE_DIR}/bad_input.in" -log none
+                   -var plugin $<TARGET_FILE:powdemplugin> -var units ${_units} -var style "${_style}"
+                   -var coeff "${_coeff}")
+  set_tests_properties("lammps/bad_input/${_name}" PROPERTIES LABELS lammps TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "ERROR: ${_message}")
+endforeach()
+
+# 1, 2 and 4 ranks on a 216-sphere compaction and unloading give the same state (to rounding).
+add_test(NAME lammps/ranks_1_2_4
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_ranks.sh" "${_lmp}" $<TARGET_FILE:powdemplugin>
+                 "${CMAKE_CURRENT_BINARY_DIR}/ranks")
+set_tests_properties(lammps/ranks_1_2_4 PROPERTIES LABELS lammps PROCESSORS 2 TIMEOUT 600)

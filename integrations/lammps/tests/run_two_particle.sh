@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# One two-particle validation: runs two_particle.in in LAMMPS with pair_style powdem on 1 or 2 MPI
+# ranks, then check_two_particle on its dump (README.md in this folder).
+# usage: run_two_particle.sh LMP PLUGIN CHECKER WORKDIR RANKS NEWTON LAW FRICTION RESTITUTION EXPECT
+#   FRICTION: a coefficient, or "none"; RESTITUTION: Tsuji's dashpot at this e, or "none";
+#   EXPECT: the branches the path must visit (comma-separated)
+set -euo pipefail
+lmp=$1 plugin=$2 checker=$3 work=$4 ranks=$5 newton=$6 law=$7 friction=$8 restitution=$9 expect=${10}
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# The Fig. 3 material of the paper, at R = 150 um (docs/theory.md section 8).
+E=1.2e11 NU=0.34 SIGMA=4e8 W=0.5 R=150e-6 DT=1e-8 STEPS=1000
+material="youngs_modulus $E poisson_ratio $NU yield_stress $SIGMA work_of_adhesion $W"
+check_args=(--law "$law" --youngs-modulus "$E" --poisson-ratio "$NU" --yield-stress "$SIGMA" --work-of-adhesion "$W")
+style="$law"
+if [[ "$restitution" != none ]]; then
+  style="$style damping tsuji $restitution"
+  check_args+=(--restitution "$restitution")
+fi
+if [[ "$friction" != none ]]; then
+  style="$style friction $friction"
+  check_args+=(--friction "$friction")
+fi
+mkdir -p "$work"
+cd "$work"
+rm -f two.dump
+# Open MPI refuses to start as root unless told that it is meant.
+if [[ "$(id -u)" == 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+launch=("$lmp")
+if ((ranks > 1)); then launch=(mpirun -np "$ranks" --oversubscribe "$lmp"); fi
+"${launch[@]}" -in "$here/two_particle.in" -log lammps.log -screen none \
+  -var plugin "$plugin" -var law "$style" -var material "$material" -var dump two.dump \
+  -var radius "$R" -var steps "$STEPS" -var dt "$DT" -var newton "$newton" -var split "$ranks"
+"$checker" --dump two.dump --radius "$R" --dt "$DT" --expect "$expect" "${check_args[@]}"
