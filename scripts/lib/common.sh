@@ -20,6 +20,9 @@ POWDEM_APT_PACKAGES=(
   # Recommends of clang, and the install below skips recommends); libfuzzer-14-dev is the
   # standalone libFuzzer.a of the same release.
   clang libclang-rt-14-dev libfuzzer-14-dev
+  # The LAMMPS plugin (integrations/lammps): its LAMMPS is built from Debian's source package
+  # (apt-get source needs dpkg-dev) with Open MPI. build-lammps checks these itself when run alone.
+  openmpi-bin libopenmpi-dev dpkg-dev
 )
 
 POWDEM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[2] / "benchmarks" / "peers"))
 import run_peers  # noqa: E402  the peers' states and log parsing, shared with benchmarks/peers
 
-PAIRS = ("granular", "hertz", "adhesive")
+PAIRS = ("granular", "hertz", "adhesive", "granular-debian")
 COST_RE = run_peers.re.compile(r"^COST pair=(\S+) N=(\d+) phi_end=(\S+) P_end=(\S+) KE_end=(\S+)", run_peers.re.M)
 
 
@@ -33,7 +33,10 @@ def parse_args(argv):
     p.add_argument("--plugin", type=Path, required=True, help="powdemplugin.so")
     p.add_argument("--sizes", type=run_peers.int_list, default=[4000, 32000])
     p.add_argument("--ranks", type=run_peers.int_list, default=[1, 2])
-    p.add_argument("--pairs", default=",".join(PAIRS), help="comma-separated subset of " + ", ".join(PAIRS))
+    p.add_argument("--pairs", default=",".join(PAIRS), help="comma-separated subset of " + ", ".join(PAIRS) +
+                   " (granular-debian: LAMMPS's granular in Debian's own lmp, generic x86-64)")
+    p.add_argument("--debian-lmp", type=Path, default=Path("/usr/bin/lmp"),
+                   help="Debian's lmp for granular-debian (package lammps; default /usr/bin/lmp)")
     p.add_argument("--steps", type=int, default=0, help="timed steps (default: 20000, 10000 for N >= 32000)")
     p.add_argument("--warmup", type=int, default=1000)
     p.add_argument("--repetitions", type=int, default=3)
@@ -56,9 +59,10 @@ def parse_args(argv):
 def main(argv):
     a = parse_args(argv)
     lmp = a.prefix / "bin" / "lmp"
-    for f in (lmp, a.plugin):
+    for f in (lmp, a.plugin) + ((a.debian_lmp,) if "granular-debian" in a.pairs else ()):
         if not f.exists():
-            sys.exit("run_cost.py: %s does not exist" % f)
+            sys.exit("run_cost.py: %s does not exist (Debian's lmp: apt-get install lammps, or leave "
+                     "granular-debian out of --pairs)" % f)
     a.out.mkdir(parents=True, exist_ok=True)
     # The peers' states, made with this LAMMPS (run_peers.prepare_states reads these fields).
     state_args = argparse.Namespace(sizes=a.sizes, densities=[0.70], compression=1.0, states=a.out / "states",
@@ -75,9 +79,11 @@ def main(argv):
                 order = a.pairs[rep % len(a.pairs):] + a.pairs[:rep % len(a.pairs)]  # none always first
                 for pair in order:
                     log = a.out / ("%s_N%d_r%d_rep%d.log" % (pair, n, ranks, rep + 1))
-                    cmd = [str(lmp), "-in", str(HERE / "pair_cost.in"), "-log", str(log), "-screen", "none",
+                    binary = a.debian_lmp if pair == "granular-debian" else lmp
+                    cmd = [str(binary), "-in", str(HERE / "pair_cost.in"), "-log", str(log), "-screen", "none",
                            "-var", "restart", str(states[("lammps", n, 0.70)]), "-var", "plugin", str(a.plugin),
-                           "-var", "pair", pair, "-var", "nsteps", str(steps), "-var", "warmup", str(a.warmup)]
+                           "-var", "pair", pair.replace("-debian", ""), "-var", "nsteps", str(steps),
+                           "-var", "warmup", str(a.warmup)]
                     if ranks > 1:
                         cmd = launcher(ranks) + cmd
                     busy = run_peers.others_busy_cores()
@@ -104,15 +110,16 @@ def main(argv):
         return statistics.median(v) if v else float("nan")
 
     print("\nmedian wall microseconds per particle-step, and ratios from the same run")
-    print("| N | ranks | " + " | ".join(a.pairs) + " | hertz / granular | adhesive / hertz |")
-    print("|---|---|" + "---|" * (len(a.pairs) + 2))
+    nan = float("nan")
+    print("| N | ranks | " + " | ".join(a.pairs) + " | hertz / granular | adhesive / hertz | granular-debian / granular |")
+    print("|---|---|" + "---|" * (len(a.pairs) + 3))
     for n in a.sizes:
         for ranks in a.ranks:
             m = {p: median(p, n, ranks) for p in a.pairs}
-            print("| %d | %d | %s | %.2f | %.2f |" % (
+            print("| %d | %d | %s | %.2f | %.2f | %.2f |" % (
                 n, ranks, " | ".join("%.4f" % m[p] for p in a.pairs),
-                m.get("hertz", float("nan")) / m.get("granular", float("nan")),
-                m.get("adhesive", float("nan")) / m.get("hertz", float("nan"))))
+                m.get("hertz", nan) / m.get("granular", nan), m.get("adhesive", nan) / m.get("hertz", nan),
+                m.get("granular-debian", nan) / m.get("granular", nan)))
     if 1 in a.ranks:
         print("\nspeed-up of R ranks over 1 (wall time)")
         for n in a.sizes:

@@ -359,6 +359,19 @@ void PairPowdem::init_style()
         error->all(FLERR, "pair_style powdem: {}", e.what());
     }
 
+    // The cutoff (init_one) and the force loop's skip of pairs apart assume laws that act at
+    // contact only; a law with an interaction range would need both extended.
+    const std::size_t n_species = models_->species->size();
+    for (std::size_t p = 0; p < n_species; p++)
+        for (std::size_t q = 0; q < n_species; q++) {
+            const auto pair = models_->species->pair(p, q, 1.0, 1.0);  // unit radii: the range's form only
+            const double range =
+                std::visit([&](const auto &m) { return m.normal().interaction_range(pair); }, models_->model);
+            if (range != 0.0)
+                error->all(FLERR, "pair_style powdem: the {} law has an interaction range ({} m) that this style "
+                                  "does not support", models_->normal_name, range);
+        }
+
     // A size-based half list whose pairs carry a history.
     const int irequest = neighbor->request(this, instance_me);
     neighbor->requests[irequest]->size = 1;
@@ -440,12 +453,12 @@ void PairPowdem::compute_model(const Model &model, int eflag, int vflag)
             const double radius_sum = radius[i] + radius[j];
             const double distance2 = branch.squaredNorm();
             const bool recorded = keeps_history && flags[jj] != 0;
-            // Apart, and nothing recorded: the law would not be asked (pair_needs_evaluation).
-            if (!recorded && distance2 > radius_sum * radius_sum) continue;
-
             History h{};
             double *stored = keeps_history ? values + static_cast<std::ptrdiff_t>(history_words_) * jj : nullptr;
             if (recorded) std::memcpy(&h, stored, sizeof(History));
+            // Apart, with no active history: the law would not be asked (pair_needs_evaluation;
+            // every law of the style acts at contact only), so the pair costs no square root.
+            if (distance2 > radius_sum * radius_sum && !powdem::history_is_active(h)) continue;
             const powdem::PairProperties<double> pair = species.pair(static_cast<std::size_t>(type[i] - 1),
                                                                      static_cast<std::size_t>(type[j] - 1), radius[i], radius[j]);
             const double distance = std::sqrt(distance2);

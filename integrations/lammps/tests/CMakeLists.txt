@@ -17,16 +17,26 @@ set(_cases
   "elastic_plastic|none|none|plastic,unloading,detached,reformed"
   "adhesive|0.1|none|plastic,unloading,tensile,detached,reformed,sliding"
   "adhesive|0.1|0.7|plastic,unloading,tensile,detached,reformed,sliding"
-  "adhesive/consistent|0.1|none|plastic,unloading,tensile,detached,reformed,sliding")
+  "adhesive/consistent|0.1|none|plastic,unloading,tensile,detached,reformed,sliding"
+  # a soft atom against a hard one, the pair with its own mu: the materials mixed from pair_coeff
+  "adhesive|0.1|none|plastic,unloading,tensile,detached,reformed,sliding|mixed")
 foreach(_case IN LISTS _cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _law)
   list(GET _parts 1 _friction)
   list(GET _parts 2 _restitution)
   list(GET _parts 3 _expect)
+  set(_mixed "")
+  list(LENGTH _parts _n)
+  if(_n GREATER 4)
+    list(GET _parts 4 _mixed)
+  endif()
   string(REPLACE "/" "_" _name "${_law}")
   if(NOT _restitution STREQUAL "none")
     string(APPEND _name "_tsuji")
+  endif()
+  if(_mixed)
+    string(APPEND _name "_soft_hard")
   endif()
   foreach(_ranks IN ITEMS 1 2)
     foreach(_newton IN ITEMS on off)
@@ -35,7 +45,7 @@ foreach(_case IN LISTS _cases)
                COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_two_particle.sh" "${_lmp}" $<TARGET_FILE:powdemplugin>
                        $<TARGET_FILE:powdem_lammps_check_two_particle>
                        "${CMAKE_CURRENT_BINARY_DIR}/two_particle/${_name}_${_ranks}_${_newton}"
-                       ${_ranks} ${_newton} ${_law} ${_friction} ${_restitution} ${_expect})
+                       ${_ranks} ${_newton} ${_law} ${_friction} ${_restitution} ${_expect} ${_mixed})
       set_tests_properties("${_test}" PROPERTIES LABELS lammps PROCESSORS ${_ranks} TIMEOUT 300)
     endforeach()
   endforeach()

@@ -71,8 +71,9 @@ std::vector<Frame> read_dump(const std::string& path) {
 
 struct Options {
     std::string dump, law, expect;
-    std::optional<double> friction, restitution;
+    std::optional<double> friction, restitution, pair_friction;
     powdem::Material<double> material;
+    std::optional<powdem::Material<double>> second;  // atom 2's material, when it differs
     double radius = 0, dt = 0;
 };
 
@@ -81,8 +82,14 @@ int check(const Model& model, const Options& o) {
     using T = double;
     const std::vector<Frame> frames = read_dump(o.dump);
     if (frames.size() < 2) throw std::runtime_error("fewer than two frames in " + o.dump);
-    const powdem::PairProperties<T> pair =
-        powdem::make_pair_properties(o.material, o.radius, o.material, o.radius, o.material.work_of_adhesion);
+    // The pair's w as docs/theory.md section 1 mixes it, written out here rather than taken from
+    // SpeciesTable (which the plugin uses): a soft-hard pair takes the soft material's w.
+    const powdem::Material<double>& m2 = o.second ? *o.second : o.material;
+    const double w = o.material.is_elastic() ? m2.work_of_adhesion
+                     : m2.is_elastic()       ? o.material.work_of_adhesion
+                                             : std::sqrt(o.material.work_of_adhesion * m2.work_of_adhesion);
+    powdem::PairProperties<T> pair = powdem::make_pair_properties(o.material, o.radius, m2, o.radius, w);
+    if (o.pair_friction) pair.friction_coefficient = *o.pair_friction;
     typename Model::history_type history{};
     std::set<std::string> seen;
     double peak = 0, worst = 0;
@@ -197,12 +204,22 @@ int main(int argc, char** argv) {
     app.add_option("--poisson-ratio", o.material.poisson_ratio)->required();
     app.add_option("--yield-stress", o.material.yield_stress, "Pa (default: elastic)");
     app.add_option("--work-of-adhesion", o.material.work_of_adhesion, "J/m^2");
+    powdem::Material<double> second;
+    second.mass_density = 1;
+    auto* second_e = app.add_option("--second-youngs-modulus", second.youngs_modulus, "atom 2's material, Pa");
+    app.add_option("--second-poisson-ratio", second.poisson_ratio)->needs(second_e);
+    app.add_option("--second-yield-stress", second.yield_stress, "Pa (default: elastic)")->needs(second_e);
+    app.add_option("--second-work-of-adhesion", second.work_of_adhesion, "J/m^2")->needs(second_e);
+    double pair_friction = -1;
+    app.add_option("--pair-friction", pair_friction, "the pair's own mu (pair_coeff 1 2 friction)");
     app.add_option("--radius", o.radius, "m")->required();
     app.add_option("--dt", o.dt, "s")->required();
     app.add_option("--expect", o.expect, "comma-separated branches the path must visit");
     CLI11_PARSE(app, argc, argv);
     if (friction >= 0) o.friction = friction;
     if (restitution >= 0) o.restitution = restitution;
+    if (pair_friction >= 0) o.pair_friction = pair_friction;
+    if (*second_e) o.second = second;
     try {
         using powdem::AdhesionModel;
         if (o.law == "hertz") return with_friction(powdem::Hertz<double>{}, o);
