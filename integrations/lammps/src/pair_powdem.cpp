@@ -19,7 +19,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -36,7 +35,6 @@
 #include "powdem/contact/hertz.hpp"
 #include "powdem/contact/material.hpp"
 #include "powdem/contact/normal_dashpot.hpp"
-#include "powdem/contact/tsuji_damping.hpp"
 #include "powdem/contact/species_table.hpp"
 #include "powdem/contact/unloading_energy.hpp"  // ElasticPlasticAdhesive::potential
 #include "powdem/core/error.hpp"
@@ -132,8 +130,7 @@ PairPowdem::PairPowdem(LAMMPS *lmp) : Pair(lmp)
     nondefault_history_transfer = 1;
     // Placeholder for the history fix, replaced in init_style, so that the fix keeps its place
     // in the input's order of fixes (as LAMMPS's own granular styles do).
-    fix_dummy_ = dynamic_cast<FixDummy *>(
-        modify->add_fix("NEIGH_HISTORY_POWDEM_DUMMY" + std::to_string(instance_me) + " all DUMMY"));
+    modify->add_fix("NEIGH_HISTORY_POWDEM_DUMMY" + std::to_string(instance_me) + " all DUMMY");
 }
 
 PairPowdem::~PairPowdem()
@@ -196,13 +193,10 @@ void PairPowdem::settings(int narg, char **arg)
                 if (std::strcmp(value, "tsuji") != 0)
                     error->all(FLERR, "pair_style powdem: damping {} is not tsuji (damping tsuji e)", value);
                 if (a + 2 >= narg) error->all(FLERR, "pair_style powdem: damping tsuji needs the restitution e");
-                const double e = utils::numeric(FLERR, arg[a + 2], false, lmp);
-                powdem::require_in_range("restitution", e, powdem::tsuji_smallest_restitution, powdem::Bound::closed,
-                                         1.0, powdem::Bound::closed);
-                restitution = e;
+                restitution = utils::numeric(FLERR, arg[a + 2], false, lmp);  // NormalDashpot checks it
                 ++a;
             } else if (key == "similarity_constant") {
-                c2 = powdem::require_positive("similarity_constant", utils::numeric(FLERR, value, false, lmp));
+                c2 = utils::numeric(FLERR, value, false, lmp);  // PlasticSimilarity checks it
             } else {
                 error->all(FLERR, "pair_style powdem: unknown keyword {} (allowed: friction, stiffness_ratio, "
                                   "tensile_sliding, damping, similarity_constant)", key);
@@ -214,21 +208,26 @@ void PairPowdem::settings(int narg, char **arg)
     if (!mu && (ratio != 1.0 || tensile != powdem::TensileSliding::absolute_load))
         error->all(FLERR, "pair_style powdem: stiffness_ratio and tensile_sliding need friction");
 
-    std::optional<Coulomb> friction;
-    if (mu) friction.emplace(*mu, ratio, tensile);
-    const powdem::PlasticSimilarity<double> loading(c2);
     AnyModel model;
-    if (normal == "hertz") {
-        model = assemble(Hertz<double>{}, restitution, friction);
-    } else if (normal == "elastic_plastic") {
-        model = assemble(ElasticPlastic<AdhesionModel::none>(loading), restitution, friction);
-    } else if (normal == "adhesive") {
-        model = assemble(ElasticPlastic<AdhesionModel::paper>(loading), restitution, friction);
-    } else if (normal == "adhesive/consistent") {
-        model = assemble(ElasticPlastic<AdhesionModel::displacement_consistent>(loading), restitution, friction);
-    } else {
-        error->all(FLERR, "pair_style powdem: normal law {} is not one of hertz, elastic_plastic, adhesive, "
-                          "adhesive/consistent", normal);
+    try {
+        // The laws' constructors check their own parameters (similarity_constant, restitution).
+        std::optional<Coulomb> friction;
+        if (mu) friction.emplace(*mu, ratio, tensile);
+        const powdem::PlasticSimilarity<double> loading(c2);
+        if (normal == "hertz") {
+            model = assemble(Hertz<double>{}, restitution, friction);
+        } else if (normal == "elastic_plastic") {
+            model = assemble(ElasticPlastic<AdhesionModel::none>(loading), restitution, friction);
+        } else if (normal == "adhesive") {
+            model = assemble(ElasticPlastic<AdhesionModel::paper>(loading), restitution, friction);
+        } else if (normal == "adhesive/consistent") {
+            model = assemble(ElasticPlastic<AdhesionModel::displacement_consistent>(loading), restitution, friction);
+        } else {
+            error->all(FLERR, "pair_style powdem: normal law {} is not one of hertz, elastic_plastic, adhesive, "
+                              "adhesive/consistent", normal);
+        }
+    } catch (const powdem::invalid_parameter &e) {
+        error->all(FLERR, "pair_style powdem: {}", e.what());
     }
     auto next = std::make_unique<ModelSet>(std::move(model), normal);
     const int words = std::visit([](const auto &m) { return history_words<std::decay_t<decltype(m)>>(); }, next->model);
@@ -265,16 +264,14 @@ void PairPowdem::coeff(int narg, char **arg)
             if (a + 1 >= narg) error->all(FLERR, "{}: keyword {} has no value", where, key);
             const char *value = arg[a + 1];
             auto number = [&] { return utils::numeric(FLERR, value, false, lmp); };
+            // The material's fields are checked together below, by powdem's validate(Material).
             if (key == "youngs_modulus") {
-                youngs = powdem::require_positive("youngs_modulus", number());
+                youngs = number();
             } else if (key == "poisson_ratio") {
-                poisson = powdem::require_in_range("poisson_ratio", number(), -1.0, powdem::Bound::open, 0.5,
-                                                   powdem::Bound::open);
+                poisson = number();
             } else if (key == "yield_stress") {
                 // "inf": a purely elastic (hard) species, which never yields or adheres.
                 yield = std::strcmp(value, "inf") == 0 ? std::numeric_limits<double>::infinity() : number();
-                powdem::require_in_range("yield_stress", *yield, 0.0, powdem::Bound::open,
-                                         std::numeric_limits<double>::infinity(), powdem::Bound::closed);
             } else if (key == "work_of_adhesion") {
                 adhesion = powdem::require_non_negative("work_of_adhesion", number());
             } else if (key == "friction") {
@@ -312,6 +309,11 @@ void PairPowdem::coeff(int narg, char **arg)
                 // material's validation asks for a positive one.
                 m.mass_density = 1.0;
                 m.work_of_adhesion = adhesion.value_or(0.0);
+                try {
+                    powdem::validate(m);
+                } catch (const powdem::invalid_parameter &e) {
+                    error->all(FLERR, "{}: {}", where, e.what());
+                }
                 if (m.is_elastic() && m.work_of_adhesion != 0.0)
                     error->all(FLERR, "{}: work_of_adhesion = {} of a hard type (yield_stress inf) is outside the "
                                       "allowed range [0, 0]", where, m.work_of_adhesion);

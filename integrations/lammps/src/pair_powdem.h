@@ -49,7 +49,6 @@ private:
     void compute_model(const Model &model, int eflag, int vflag);
 
     std::unique_ptr<powdem_plugin::ModelSet> models_;
-    class FixDummy *fix_dummy_ = nullptr;
     class FixNeighHistory *fix_history_ = nullptr;
     std::vector<double> max_radius_;  // per type: the largest radius, for the cutoff
     int history_words_ = 0;           // doubles per pair in the history fix (0: the model keeps none)
