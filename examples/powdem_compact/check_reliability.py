@@ -93,6 +93,11 @@ def case_values(a):
           "--compaction-friction 0 (frictionless compaction) is accepted")
     refused(a, out, ["--resume", "--force"], "--force")
     refused(a, out, ["--save-compacted", str(a.dir / "c.ckpt"), "--from-compacted", str(a.dir / "c.ckpt")], "--save-compacted")
+    # The LAMMPS data file is of the starting packing, which a resumed or compacted start lacks.
+    refused(a, out, ["--write-lammps-data", str(a.dir / "p.data"), "--from-compacted", str(a.dir / "c.ckpt")],
+            "--write-lammps-data")
+    refused(a, out, ["--write-lammps-data", str(a.dir / "no_such_folder" / "p.data")], "--write-lammps-data")
+    check(not (a.dir / "p.data").exists(), "a refused --write-lammps-data wrote no file")
     check(out.exists() is False, "no refused run created --out")
 
 

@@ -117,6 +117,9 @@ public:
         for (const auto& st : protocol_.stages()) names_.push_back(st.name);
     }
 
+    /// The simulation, once prepare() has built it.
+    [[nodiscard]] const Sim& simulation() const { return *sim_; }
+
     [[nodiscard]] const char* current_stage() const { return at_.stage + 1 < names_.size() ? names_[at_.stage + 1].c_str() : "done"; }
 
     // Builds the packing, or reads the state to resume or start from, and checks it against the

@@ -26,6 +26,7 @@
 #include "powdem/contact/no_law.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/io/atomic_file.hpp"
+#include "powdem/io/lammps_data.hpp"
 #include "powdem/io/output_folder.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
 #include "powdem/tools/plot_script.hpp"
@@ -70,6 +71,7 @@ void run_with(const Scene& s, Normal normal, Tangential tangential, const std::s
                                                  .run_files = run_files, .run_folders = {"vtk", "dump"}});
     };
     if (!s.save_compacted.empty()) powdem::require_writable_destination(s.save_compacted, "--save-compacted");
+    if (!s.write_lammps_data.empty()) powdem::require_writable_destination(s.write_lammps_data, "--write-lammps-data");
     std::optional<powdem::OutputFolder> folder;
     if (s.resume && !s.dry_run) folder.emplace(claim_folder());  // locked before its checkpoint is read
     if (!s.resume) powdem::require_creatable_folder(out, "--out");
@@ -82,6 +84,12 @@ void run_with(const Scene& s, Normal normal, Tangential tangential, const std::s
     if (!folder) folder.emplace(claim_folder());
     folder->remove("summary.json");  // its presence means a complete run: it comes back last
     folder->write("scene.toml", scene_toml(s));
+    if (!s.write_lammps_data.empty()) {
+        powdem::write_file_atomically_with(s.write_lammps_data, [&](std::ostream& file) {
+            powdem::write_lammps_data(file, experiment.simulation(),
+                                      "LAMMPS data file: powdem-compact's starting packing, seed " + std::to_string(s.seed));
+        });
+    }
     try {
         experiment.run();
     } catch (const powdem::SimulationFailure& e) {

@@ -103,6 +103,7 @@ struct Scene {
     std::string from_compacted;                 // start from such a state: unloading with this scene's w
     std::uint64_t vtk_every = 0;
     std::uint64_t dump_every = 0;               // LAMMPS-style dump (OVITO) every N steps; 0: off
+    std::string write_lammps_data;              // write the starting packing here as a LAMMPS data file
     std::uint64_t observe_every = 0;            // steps between history rows; 0: per stage defaults
     bool force = false;                         // replace the run in --out
     bool dry_run = false;                       // check and print the resolved scene only
@@ -203,6 +204,8 @@ inline powdem::ParameterTable scene_parameters(Scene& s) {
         .integer("vtk-every", s.vtk_every, std::uint64_t{0}, steps_cap, "write <out>/vtk/particles_*.vtk and contacts_*.vtk every N steps (0: off)")
         .integer("dump-every", s.dump_every, std::uint64_t{0}, steps_cap,
                  "write <out>/dump/dump_*.lammpstrj (LAMMPS text dump with image counters, for OVITO) every N steps (0: off)")
+        .text("write-lammps-data", s.write_lammps_data,
+              "write the starting packing to this file as a LAMMPS data file (read_data, atom_style sphere, units si) before the run; not with --resume or --from-compacted")
         .integer("observe-every", s.observe_every, std::uint64_t{0}, steps_cap, "steps between history rows (0: 500 gas, 200 compaction, 20 after)")
         .flag("quiet", s.quiet, "no progress lines on stderr")
         .flag("no-plot", s.no_plot, "do not run the plot script")
@@ -305,6 +308,9 @@ inline void validate_scene(const Scene& s) {
     (void)radius_distribution_of(s);
     if (s.stop_after > 0 && s.checkpoint_every == 0) fail("--stop-after needs --checkpoint-every > 0");
     if (s.resume && !s.from_compacted.empty()) fail("--resume and --from-compacted exclude each other");
+    if (!s.write_lammps_data.empty() && (s.resume || !s.from_compacted.empty())) {
+        fail("--write-lammps-data writes the starting packing: not with --resume or --from-compacted");
+    }
     if (s.resume && s.force) fail("--resume continues the run in --out and --force replaces it: pass one");
     if (!s.save_compacted.empty() && !s.from_compacted.empty()) {
         fail("--save-compacted with --from-compacted: the run starts after the compaction, there is no compacted state to save");

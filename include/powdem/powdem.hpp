@@ -79,6 +79,7 @@
 #include "powdem/io/checkpoint.hpp"
 #include "powdem/io/checkpoint_sections.hpp"
 #include "powdem/io/history_csv.hpp"
+#include "powdem/io/lammps_data.hpp"
 #include "powdem/io/lammps_dump.hpp"
 #include "powdem/io/output_folder.hpp"
 #include "powdem/io/vtk_snapshot.hpp"

@@ -24,7 +24,8 @@ if(NOT TARGET powdem::powdem)
   find_package(powdem CONFIG REQUIRED)
 endif()
 
-add_library(powdemplugin MODULE src/powdem_plugin.cpp src/pair_powdem.cpp)
+add_library(powdemplugin MODULE src/powdem_plugin.cpp src/pair_powdem.cpp src/fix_powdem_nve.cpp
+            src/compute_powdem_contacts.cpp)
 target_compile_features(powdemplugin PRIVATE cxx_std_20)
 target_include_directories(powdemplugin PRIVATE src "${LAMMPS_SOURCE_DIR}")
 # The headers only: the symbols come from the lmp or liblammps that loads the plugin.

@@ -25,6 +25,14 @@
 
 namespace powdem::test {
 
+/// The lines of a text, without their newlines.
+inline std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+}
+
 struct TempFolder {
     std::filesystem::path path;
     TempFolder() {

@@ -8,11 +8,13 @@
 
 #include <Eigen/Geometry>
 
+#include "file_test_support.hpp"
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/integrate/particles.hpp"
 #include "powdem/io/lammps_dump.hpp"
 
 using namespace powdem;
+using powdem::test::lines_of;
 
 namespace {
 
@@ -29,13 +31,6 @@ struct FakeSim {
     double time() const { return 0.0; }
     std::span<const std::uint32_t> original_index() const { return original; }
 };
-
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> out;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) out.push_back(line);
-    return out;
-}
 
 }  // namespace
 

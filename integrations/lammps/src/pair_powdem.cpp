@@ -252,6 +252,8 @@ void PairPowdem::coeff(int narg, char **arg)
     if (!models_) error->all(FLERR, "pair_coeff: pair_style powdem must come first");
     if (narg < 2) error->all(FLERR, "pair_coeff powdem: the types I J are missing");
     if (!allocated) allocate();
+    // After a run: the next evaluation lets the laws adapt each history to the new properties.
+    if (fix_history_ != nullptr) properties_changed_ = true;
     int ilo, ihi, jlo, jhi;
     utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
     utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
@@ -419,30 +421,44 @@ void PairPowdem::compute(int eflag, int vflag)
     std::visit([&](const auto &m) { compute_model(m, eflag, vflag); }, models_->model);
 }
 
-template <class Model>
-void PairPowdem::compute_model(const Model &model, int eflag, int vflag)
+template <class Model, class Visit>
+void PairPowdem::for_each_evaluated_pair(const Model &model, bool advance, double dt, Visit &&visit)
 {
     using History = typename Model::history_type;
     constexpr bool keeps_history = !std::is_empty_v<History>;
     constexpr bool needs_motion = Model::has_tangential || Model::sees_motion;
-    ev_init(eflag, vflag);
-
-    // LAMMPS's setup() computes forces without advancing time: the histories are read, not
-    // advanced, and the slip of that evaluation is zero (as in LAMMPS's own history styles).
-    const bool advance = update->setupflag == 0;
-    const double dt = advance ? update->dt : 0.0;
-    double **x = atom->x, **v = atom->v, **f = atom->f;
+    double **x = atom->x, **v = atom->v;
     double **omega = atom->omega_flag ? atom->omega : nullptr;
-    double **torque = atom->torque_flag ? atom->torque : nullptr;
     const double *radius = atom->radius, *rmass = atom->rmass;
     const int *type = atom->type;
-    const int nlocal = atom->nlocal;
-    const int newton_pair = force->newton_pair;
     const powdem::SpeciesTable<double> &species = *models_->species;
     // An active contact (an adhesive neck, a contact unloading) stretched further apart than half
     // the skin may leave the list at the next rebuild and lose its history: stop instead. Half the
     // skin is the most any atom moves between rebuilds with `neigh_modify check yes`.
     const double stretch_limit = 0.5 * neighbor->skin;
+
+    if constexpr (keeps_history) {
+        // pair_coeff changed the pairs' properties between runs: the laws' hook adapts each stored
+        // history once (the adhesive law restarts an unloading branch with the new w), as powdem's
+        // Simulation::replace_species does.
+        if (properties_changed_) {
+            for (int ii = 0; ii < list->inum; ii++) {
+                const int i = list->ilist[ii];
+                for (int jj = 0; jj < list->numneigh[i]; jj++) {
+                    if (fix_history_->firstflag[i][jj] == 0) continue;
+                    const int j = list->firstneigh[i][jj] & NEIGHMASK;
+                    double *stored = fix_history_->firstvalue[i] + static_cast<std::ptrdiff_t>(history_words_) * jj;
+                    History h;
+                    std::memcpy(&h, stored, sizeof(History));
+                    model.pair_properties_changed(species.pair(static_cast<std::size_t>(type[i] - 1),
+                                                               static_cast<std::size_t>(type[j] - 1), radius[i], radius[j]),
+                                                  h);
+                    std::memcpy(stored, &h, sizeof(History));
+                }
+            }
+        }
+    }
+    properties_changed_ = false;
 
     for (int ii = 0; ii < list->inum; ii++) {
         const int i = list->ilist[ii];
@@ -495,39 +511,92 @@ void PairPowdem::compute_model(const Model &model, int eflag, int vflag)
                 std::memcpy(stored, &h, sizeof(History));
                 flags[jj] = 1;
             }
-            if (!powdem::in_contact(out.normal.state)) continue;
-
-            const powdem::Vector3<double> fi = out.on_first(k.normal);
-            f[i][0] += fi[0];
-            f[i][1] += fi[1];
-            f[i][2] += fi[2];
-            if (newton_pair || j < nlocal) {
-                f[j][0] -= fi[0];
-                f[j][1] -= fi[1];
-                f[j][2] -= fi[2];
-            }
-            if constexpr (Model::has_tangential) {
-                if (torque) {
-                    // The tangential force's moment about each centre (the normal force has none).
-                    const powdem::Vector3<double> moment = powdem::cross<double>(k.normal, out.tangential);
-                    const double arm_i = radius[i] - k.overlap / 2, arm_j = radius[j] - k.overlap / 2;
-                    for (int d = 0; d < 3; d++) torque[i][d] += arm_i * moment[d];
-                    if (newton_pair || j < nlocal)
-                        for (int d = 0; d < 3; d++) torque[j][d] += arm_j * moment[d];
-                }
-            }
-            if (evflag) {
-                double energy = 0.0;
-                if constexpr (Model::has_potential) {
-                    if (eflag) {
-                        const powdem::ContactEnergy<double> e = model.potential(k.overlap, out.normal, pair, h);
-                        energy = e.normal + e.tangential;
-                    }
-                }
-                // LAMMPS's del is x_i - x_j = -branch; its virial is del (x) f_i, Eq. 15's sum.
-                ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, fi[0], fi[1], fi[2], -branch[0], -branch[1],
-                             -branch[2]);
-            }
+            visit(i, j, branch, k, pair, h, out);
         }
     }
+}
+
+template <class Model>
+void PairPowdem::compute_model(const Model &model, int eflag, int vflag)
+{
+    ev_init(eflag, vflag);
+    // LAMMPS's setup() computes forces without advancing time: the histories are read, not
+    // advanced, and the slip of that evaluation is zero (as in LAMMPS's own history styles).
+    const bool advance = update->setupflag == 0;
+    double **f = atom->f;
+    double **torque = atom->torque_flag ? atom->torque : nullptr;
+    const double *radius = atom->radius;
+    const int nlocal = atom->nlocal;
+    const int newton_pair = force->newton_pair;
+
+    for_each_evaluated_pair(model, advance, advance ? update->dt : 0.0,
+                            [&](int i, int j, const powdem::Vector3<double> &branch, const powdem::ContactKinematics<double> &k,
+                                const powdem::PairProperties<double> &pair, const typename Model::history_type &h,
+                                const powdem::ContactForce<double> &out) {
+        if (!powdem::in_contact(out.normal.state)) return;
+        const powdem::Vector3<double> fi = out.on_first(k.normal);
+        f[i][0] += fi[0];
+        f[i][1] += fi[1];
+        f[i][2] += fi[2];
+        if (newton_pair || j < nlocal) {
+            f[j][0] -= fi[0];
+            f[j][1] -= fi[1];
+            f[j][2] -= fi[2];
+        }
+        if constexpr (Model::has_tangential) {
+            if (torque) {
+                // The tangential force's moment about each centre (the normal force has none).
+                const powdem::Vector3<double> moment = powdem::cross<double>(k.normal, out.tangential);
+                const double arm_i = radius[i] - k.overlap / 2, arm_j = radius[j] - k.overlap / 2;
+                for (int d = 0; d < 3; d++) torque[i][d] += arm_i * moment[d];
+                if (newton_pair || j < nlocal)
+                    for (int d = 0; d < 3; d++) torque[j][d] += arm_j * moment[d];
+            }
+        }
+        if (evflag) {
+            double energy = 0.0;
+            if constexpr (Model::has_potential) {
+                if (eflag) {
+                    const powdem::ContactEnergy<double> e = model.potential(k.overlap, out.normal, pair, h);
+                    energy = e.normal + e.tangential;
+                }
+            }
+            // LAMMPS's del is x_i - x_j = -branch; its virial is del (x) f_i, Eq. 15's sum.
+            ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, fi[0], fi[1], fi[2], -branch[0], -branch[1], -branch[2]);
+        }
+    });
+}
+
+PairPowdem::ContactTally PairPowdem::contact_tally()
+{
+    if (!models_ || !models_->species || list == nullptr)
+        error->all(FLERR, "compute powdem/contacts: pair_style powdem has not been set up (run 0 first)");
+    ContactTally t;
+    const int nlocal = atom->nlocal;
+    const bool newton_pair = force->newton_pair != 0;
+    std::visit([&](const auto &model) {
+        using Model = std::decay_t<decltype(model)>;
+        // Read only: no history advances, no slip (dt = 0), as powdem's own for_each_contact.
+        for_each_evaluated_pair(model, false, 0.0,
+                                [&](int i, int j, const powdem::Vector3<double> &, const powdem::ContactKinematics<double> &,
+                                    const powdem::PairProperties<double> &pair, const typename Model::history_type &h,
+                                    const powdem::ContactForce<double> &out) {
+            if (!powdem::in_contact(out.normal.state)) return;
+            // With newton off, a pair with a ghost atom is listed on both ranks: half on each.
+            const double weight = newton_pair || j < nlocal ? 1.0 : 0.5;
+            t.contacts += weight;
+            if (out.normal.state == powdem::NormalState::elastic) t.elastic_contacts += weight;
+            // a/a0 over soft-soft contacts with a plastic history (analysis/packing_statistics.hpp).
+            if constexpr (requires { h.normal.max_indentation; model.normal().plastic_contact_radius(pair, h.normal); }) {
+                const auto &species = *models_->species;
+                const bool soft = !species.material(static_cast<std::size_t>(atom->type[i] - 1)).is_elastic() &&
+                                  !species.material(static_cast<std::size_t>(atom->type[j] - 1)).is_elastic();
+                if (soft && h.normal.max_indentation > 0.0) {
+                    t.soft_contacts += weight;
+                    t.radius_ratio_sum += weight * out.normal.contact_radius / model.normal().plastic_contact_radius(pair, h.normal);
+                }
+            }
+        });
+    }, models_->model);
+    return t;
 }

@@ -19,7 +19,10 @@ set(_cases
   "adhesive|0.1|0.7|plastic,unloading,tensile,detached,reformed,sliding"
   "adhesive/consistent|0.1|none|plastic,unloading,tensile,detached,reformed,sliding"
   # a soft atom against a hard one, the pair with its own mu: the materials mixed from pair_coeff
-  "adhesive|0.1|none|plastic,unloading,tensile,detached,reformed,sliding|mixed")
+  "adhesive|0.1|none|plastic,unloading,tensile,detached,reformed,sliding|mixed"
+  # w = 0, then pair_coeff sets w = 0.5 while the contact unloads: the laws' hook must restart
+  # the unloading branch (the reference does, as powdem's Simulation::replace_species)
+  "adhesive|0.1|none|plastic,unloading,tensile,detached,reformed,sliding,switched|switch")
 foreach(_case IN LISTS _cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _law)
@@ -35,8 +38,10 @@ foreach(_case IN LISTS _cases)
   if(NOT _restitution STREQUAL "none")
     string(APPEND _name "_tsuji")
   endif()
-  if(_mixed)
+  if(_mixed STREQUAL "mixed")
     string(APPEND _name "_soft_hard")
+  elseif(_mixed STREQUAL "switch")
+    string(APPEND _name "_w_switch")
   endif()
   foreach(_ranks IN ITEMS 1 2)
     foreach(_newton IN ITEMS on off)
@@ -52,7 +57,7 @@ foreach(_case IN LISTS _cases)
 endforeach()
 
 # Bad input: LAMMPS stops with a message naming the keyword, the value and the allowed range.
-# name | units | pair_style arguments | pair_coeff arguments | the message expected
+# name | units | pair_style arguments | pair_coeff arguments | the message expected [| fix arguments]
 set(_good "1 1 youngs_modulus 1e11 poisson_ratio 0.3")
 # (In the messages '.' stands for a bracket, a parenthesis or '+': brackets would split a CMake
 # list element and need escaping in a regular expression.)
@@ -66,7 +71,9 @@ set(_bad_cases
   "law|si|jkr|${_good}|pair_style powdem: normal law jkr is not one of hertz, elastic_plastic, adhesive, adhesive/consistent"
   "no_friction_law|si|hertz|1 1 youngs_modulus 1e11 poisson_ratio 0.3 friction 0.2|pair_coeff 1 1: friction and stiffness_ratio need a pair_style powdem with friction"
   "hard_adhesive|si|adhesive|1 1 youngs_modulus 1e11 poisson_ratio 0.3 work_of_adhesion 0.5|pair_coeff 1 1: work_of_adhesion = 0.5 of a hard type .yield_stress inf. is outside the allowed range .0, 0."
-  "units|metal|hertz|${_good}|pair_style powdem requires units si")
+  "units|metal|hertz|${_good}|pair_style powdem requires units si"
+  "fix_damping|si|hertz|${_good}|fix powdem/nve: powdem: local_damping = 1.2 is outside the allowed range .0, 1.|powdem/nve 1.2"
+  "fix_keyword|si|hertz|${_good}|fix powdem/nve: unknown keyword spin .allowed: rotations.|powdem/nve 0.3 spin yes")
 foreach(_case IN LISTS _bad_cases)
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _name)
@@ -74,10 +81,17 @@ foreach(_case IN LISTS _bad_cases)
   list(GET _parts 2 _style)
   list(GET _parts 3 _coeff)
   list(GET _parts 4 _message)
+  set(_fix none)
+  set(_with_fix 0)
+  list(LENGTH _parts _n)
+  if(_n GREATER 5)
+    list(GET _parts 5 _fix)
+    set(_with_fix 1)
+  endif()
   add_test(NAME "lammps/bad_input/${_name}"
            COMMAND "${_lmp}" -in "${CMAKE_CURRENT_SOURCE_DIR}/bad_input.in" -log none
                    -var plugin $<TARGET_FILE:powdemplugin> -var units ${_units} -var style "${_style}"
-                   -var coeff "${_coeff}")
+                   -var coeff "${_coeff}" -var with_fix ${_with_fix} -var fix "${_fix}")
   set_tests_properties("lammps/bad_input/${_name}" PROPERTIES LABELS lammps TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "ERROR: ${_message}")
 endforeach()
@@ -87,3 +101,15 @@ add_test(NAME lammps/ranks_1_2_4
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_ranks.sh" "${_lmp}" $<TARGET_FILE:powdemplugin>
                  "${CMAKE_CURRENT_BINARY_DIR}/ranks")
 set_tests_properties(lammps/ranks_1_2_4 PROPERTIES LABELS lammps PROCESSORS 2 TIMEOUT 600)
+
+# Validation (b): the isostatic experiment as a LAMMPS deck (experiments/isostatic.in) against
+# powdem-compact from the same packings, within the seed scatter (compare_isostatic.py states the
+# criterion). Here at 400 particles and 3 seeds (about a minute); the record in
+# experiments/README.md is the same script at 4000 particles and 5 seeds.
+if(TARGET powdem-compact AND POWDEM_PYTHON3)
+  add_test(NAME lammps/isostatic_vs_powdem_compact
+           COMMAND "${POWDEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/../experiments/compare_isostatic.py"
+                   --powdem-compact $<TARGET_FILE:powdem-compact> --lmp "${_lmp}" --plugin $<TARGET_FILE:powdemplugin>
+                   --particles 400 --seeds 1 2 3 --out "${CMAKE_CURRENT_BINARY_DIR}/isostatic")
+  set_tests_properties(lammps/isostatic_vs_powdem_compact PROPERTIES LABELS "lammps;validation" TIMEOUT 900)
+endif()

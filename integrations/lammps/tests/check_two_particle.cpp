@@ -7,6 +7,7 @@
 // usage: check_two_particle --dump FILE --law NAME [--friction MU] --youngs-modulus E
 //        [--restitution E] --poisson-ratio NU [--yield-stress S] [--work-of-adhesion W] --radius R --dt DT
 //        [--expect plastic,unloading,tensile,detached,reformed,sliding]
+//        [--switch-step S --switch-work-of-adhesion W]   (pair_coeff set w = W after step S)
 
 #include <cmath>
 #include <cstdio>
@@ -75,6 +76,8 @@ struct Options {
     powdem::Material<double> material;
     std::optional<powdem::Material<double>> second;  // atom 2's material, when it differs
     double radius = 0, dt = 0;
+    long switch_step = -1;          // pair_coeff changed w after this step (-1: never)
+    double switch_adhesion = 0;
 };
 
 template <class Model>
@@ -111,6 +114,13 @@ int check(const Model& model, const Options& o) {
             k.overlap_rate = k.normal.dot(relative);
             k.effective_mass = fr.a1.mass * fr.a2.mass / (fr.a1.mass + fr.a2.mass);
             k.time_step = dt;
+        }
+        if (o.switch_step >= 0 && fr.step > o.switch_step && pair.work_of_adhesion != o.switch_adhesion) {
+            // The run after the pair_coeff: the new w, and the laws' hook on the history once,
+            // as powdem's Simulation::replace_species (the plugin must do the same).
+            pair.work_of_adhesion = o.switch_adhesion;
+            model.pair_properties_changed(pair, history);
+            seen.insert("switched");
         }
         typename Model::history_type h = history;
         powdem::Vector3<T> f = powdem::Vector3<T>::Zero();
@@ -215,6 +225,8 @@ int main(int argc, char** argv) {
     app.add_option("--radius", o.radius, "m")->required();
     app.add_option("--dt", o.dt, "s")->required();
     app.add_option("--expect", o.expect, "comma-separated branches the path must visit");
+    auto* switch_step = app.add_option("--switch-step", o.switch_step, "pair_coeff set a new w after this step");
+    app.add_option("--switch-work-of-adhesion", o.switch_adhesion, "that w, J/m^2")->needs(switch_step);
     CLI11_PARSE(app, argc, argv);
     if (friction >= 0) o.friction = friction;
     if (restitution >= 0) o.restitution = restitution;
