@@ -96,6 +96,16 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
   set_tests_properties(powdem_compact_convergence_quick PROPERTIES LABELS "example;validation" TIMEOUT 900)
 endif()
 
+# docs/validation.md's comparison of 4000 against 400 particles: size_effect.py run again on the
+# committed seed-scatter tables must give the committed record (label docs; seconds).
+if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
+  set(_data "${CMAKE_CURRENT_SOURCE_DIR}/../../docs/validation/data")
+  add_test(NAME powdem_compact_size_effect_record
+           COMMAND sh -c "\"$0\" \"$1\" --small \"$2/scatter400.csv\" --large \"$2/scatter4000.csv\" --out \"$3\" && cmp \"$3\" \"$2/size_effect_400_4000.md\""
+                   "${_compact_python}" "${CMAKE_CURRENT_SOURCE_DIR}/size_effect.py" "${_data}" "${_scratch}/size_effect.md")
+  set_tests_properties(powdem_compact_size_effect_record PROPERTIES LABELS docs TIMEOUT 60)
+endif()
+
 # The onset study (quasi-static compaction through jamming, converged in its approach rate) and the
 # closed-die study of docs/validation.md (label validation). onset.py --quick is the suite's
 # 400-particle convergence case: the frictional onset at 30 and 10 1/s must agree; closed_die.py
