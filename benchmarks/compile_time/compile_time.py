@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """What a translation unit using powdem costs to compile, as a ratio to one that includes
 <Eigen/Dense> alone, measured in the same run (benchmarks/compile_time/RESULTS.md).
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Random sequential addition of N non-overlapping equal spheres in a periodic cube.
 Writes a LAMMPS/LIGGGHTS data file (atom_style sphere / granular:
   id type diameter density x y z).  Pure Python, cell list, no numpy.

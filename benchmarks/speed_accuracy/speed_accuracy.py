@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Speed against accuracy for the isostatic experiment of powdem-compact (issue 5, item 4).
 
     speed_accuracy.py --exe build/bin/powdem-compact --out speed_accuracy [--jobs 1] [--quick]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots collision.csv (powdem examples/collision): the restitution against the impact speed,
 with Thornton's analysis (elastic-plastic law) or the set restitution (dashpot), and the contact
 time against Hertz's closed form.

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots the CSV files written by contact_curve (powdem examples/contact_curve).
 
   contact_curve.png       the paper's Fig. 3: N/N0 against h/h0 along the driven path, with an

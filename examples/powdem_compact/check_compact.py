@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Integration tests of powdem-compact (CTest label `example`), one case per call:
 
     check_compact.py CASE --exe powdem-compact --sweep sweep.py --dir SCRATCH

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Tests of powdem-compact as a careless or hostile user meets it (CTest label `example`):
 
     check_reliability.py CASE --exe powdem-compact --dir SCRATCH

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Tests of powdem-sweep without a simulation (CTest label `example`, seconds each), one case per call:
 
     check_sweep.py CASE --sweep sweep.py --built build/bin/powdem-sweep --dir SCRATCH

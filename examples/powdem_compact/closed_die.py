@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The closed-die study of docs/validation.md: the axial over transverse springback after
 closed-die compaction, proportional (Eq. 22) against non-proportional (Eq. 23) unloading, and how
 Eq. 23's second phase (x3 "strained very slowly" while x1, x2 unload) decides it; converged in

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The convergence study of docs/validation.md: how the isostatic results of the Fig. 3 material
 depend on particle count, strain rate, mass upscaling, time step and seed.
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The onset study of docs/validation.md: where a compaction jams and its contacts yield, as the
 approach rate of the quasi-static protocol (--compaction-control inertial) goes to zero, with and
 without friction, against the constant-rate protocol.

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots of one powdem-compact run folder.
 
     plot_compact.py OUT_DIR

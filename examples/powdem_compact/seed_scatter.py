@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The seed scatter of powdem-sweep results: the same plan run with several seeds (one sweep
 folder each, `powdem-sweep run --seed S --out DIR`), every run's quantities as mean and standard
 deviation over the seeds (docs/validation.md).

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """powdem-sweep: the paper's parameter sweeps with powdem-compact (docs/theory.md section 8).
 
     powdem-sweep plan    --exe build/bin/powdem-compact --out sweep   # writes the job lists only

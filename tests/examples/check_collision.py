@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Integration checks of the collision example (examples/collision), registered with CTest by
 examples/collision/CMakeLists.txt under the label `example`. The references are computed here in
 plain Python from docs/theory.md sections 2 and 9, independently of powdem's C++ code.

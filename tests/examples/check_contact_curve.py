@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Integration checks of the contact_curve example (examples/contact_curve), registered with CTest
 by examples/contact_curve/CMakeLists.txt under the label `example`.
 

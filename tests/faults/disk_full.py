@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Disk-full test of powdem-compact (CTest labels faults, unit):
 
     disk_full.py --exe powdem-compact --dir SCRATCH

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Kill test of powdem-compact (CTest labels faults, unit):
 
     kill_resume.py --exe powdem-compact --dir SCRATCH [--kills 8] [--seed S] [--modes timer,checkpoint,...]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """No CMake file of powdem uses a command newer than the CMake version it declares (test
 powdem.package.cmake_minimum).
 

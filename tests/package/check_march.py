@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The README's -march advice, checked on this machine (test powdem.package.march).
 
     check_march.py <baseline exe> <-march=native -ffp-contract=off exe> <-march=native exe>

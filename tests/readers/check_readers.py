@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The LAMMPS dump and VTK snapshot of powdem read back by real readers (test readers/lammps_dump_and_vtk).
 
     check_readers.py --writer <powdem_snapshot_writer> --dir <scratch folder>

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The cost of pair_style powdem in LAMMPS, measured in one run (README.md in this folder).
 
     run_cost.py --prefix PREFIX --plugin powdemplugin.so [--sizes 4000,32000] [--ranks 1,2]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Compares the final states ranks.in printed on 1, 2 and 4 ranks (README.md in this folder).
 
     check_ranks.py state1.txt state2.txt state4.txt
