@@ -113,3 +113,16 @@ if(TARGET powdem-compact AND POWDEM_PYTHON3)
                    --particles 400 --seeds 1 2 3 --out "${CMAKE_CURRENT_BINARY_DIR}/isostatic")
   set_tests_properties(lammps/isostatic_vs_powdem_compact PROPERTIES LABELS "lammps;validation" TIMEOUT 900)
 endif()
+
+# fix powdem/nve: every step of an off-centre collision (friction, spins) reproduced exactly by
+# powdem's damped velocity Verlet (check_nve_damped.py), without and with rotations.
+if(POWDEM_PYTHON3)
+  foreach(_rotations IN ITEMS no yes)
+    set(_dump "${CMAKE_CURRENT_BINARY_DIR}/nve_damped_rotations_${_rotations}.dump")
+    add_test(NAME lammps/nve_damped/rotations_${_rotations}
+             COMMAND sh -c "\"$0\" -in \"$1\" -log none -screen none -var plugin \"$2\" -var dump \"$3\" -var rotations $4 && \"$5\" \"$6\" --dump \"$3\" --dt 1e-8 --alpha 0.3 --rotations $4"
+                     "${_lmp}" "${CMAKE_CURRENT_SOURCE_DIR}/nve_damped.in" $<TARGET_FILE:powdemplugin> "${_dump}"
+                     ${_rotations} "${POWDEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/check_nve_damped.py")
+    set_tests_properties(lammps/nve_damped/rotations_${_rotations} PROPERTIES LABELS lammps TIMEOUT 120)
+  endforeach()
+endif()
