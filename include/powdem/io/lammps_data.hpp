@@ -179,6 +179,9 @@ inline std::string data_line_content(const std::string& line) {
                 if (!style.empty() && style != "sphere") fail("Atoms # " + style + ": only atom_style sphere is read");
                 section = "Atoms";
                 d.id.reserve(atoms);
+                // Zero unless a Velocities section says otherwise.
+                d.velocity.assign(atoms, Vector3<double>::Zero());
+                d.angular_velocity.assign(atoms, Vector3<double>::Zero());
                 continue;
             }
             if (f[0] == "Velocities") {
@@ -213,10 +216,6 @@ inline std::string data_line_content(const std::string& line) {
             if (f.size() != 7) fail(std::to_string(f.size()) + " columns: Velocities of atom_style sphere has 7 (id vx vy vz wx wy wz)");
             const auto row = row_of.find(integer(f[0]));
             if (row == row_of.end()) fail("velocity of atom id " + f[0] + ", which the Atoms section does not have");
-            if (d.velocity.empty()) {
-                d.velocity.assign(atoms, Vector3<double>::Zero());
-                d.angular_velocity.assign(atoms, Vector3<double>::Zero());
-            }
             d.velocity[row->second] = Vector3<double>(real(f[1]), real(f[2]), real(f[3]));
             d.angular_velocity[row->second] = Vector3<double>(real(f[4]), real(f[5]), real(f[6]));
             ++velocities;
@@ -225,28 +224,24 @@ inline std::string data_line_content(const std::string& line) {
     if (!have_atoms) fail("no 'N atoms' line");
     if (!box[0] || !box[1] || !box[2]) fail("the box bounds (xlo xhi, ylo yhi, zlo zhi) are incomplete");
     if (d.id.size() != atoms) fail(std::to_string(d.id.size()) + " atom lines, the header says " + std::to_string(atoms));
-    if (!d.velocity.empty() && velocities != atoms) fail(std::to_string(velocities) + " velocities for " + std::to_string(atoms) + " atoms");
-    if (d.velocity.empty()) {
-        d.velocity.assign(atoms, Vector3<double>::Zero());
-        d.angular_velocity.assign(atoms, Vector3<double>::Zero());
-    }
-    // In the order of the ids (LAMMPS's write_data writes them in any order).
-    std::vector<std::size_t> order(atoms);
-    for (std::size_t i = 0; i < atoms; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d.id[a] < d.id[b]; });
-    LammpsData sorted = d;
-    for (std::size_t k = 0; k < atoms; ++k) {
-        const std::size_t i = order[k];
-        sorted.id[k] = d.id[i];
-        sorted.type[k] = d.type[i];
-        sorted.radius[k] = d.radius[i];
-        sorted.density[k] = d.density[i];
-        sorted.position[k] = d.position[i];
-        sorted.image[k] = d.image[i];
-        sorted.velocity[k] = d.velocity[i];
-        sorted.angular_velocity[k] = d.angular_velocity[i];
-    }
-    return sorted;
+    if (velocities != 0 && velocities != atoms) fail(std::to_string(velocities) + " velocities for " + std::to_string(atoms) + " atoms");
+    // In the order of the ids (LAMMPS's write_data writes them in any order): row_of is ordered.
+    std::vector<std::size_t> order;
+    order.reserve(atoms);
+    for (const auto& entry : row_of) order.push_back(entry.second);
+    const auto permute = [&](auto& column) {
+        const auto copy = column;
+        for (std::size_t k = 0; k < atoms; ++k) column[k] = copy[order[k]];
+    };
+    permute(d.id);
+    permute(d.type);
+    permute(d.radius);
+    permute(d.density);
+    permute(d.position);
+    permute(d.image);
+    permute(d.velocity);
+    permute(d.angular_velocity);
+    return d;
 }
 
 }  // namespace powdem

@@ -2,8 +2,6 @@
 
 #include "compute_powdem_contacts.h"
 
-#include <cstring>
-
 #include "atom.h"
 #include "error.h"
 #include "force.h"
