@@ -7,9 +7,10 @@
 // A compacted state saved at D0 (--save-compacted) is the same for every w (adhesion is switched
 // on at D0), and a run started from it (--from-compacted) is bit for bit the run that compacted
 // itself. Checkpoints (--checkpoint-every) hold the simulation state, the stage position, the
-// protocol's plain-data state and the rows; capturing a state forces a neighbour rebuild, so the
-// cadence is part of the trajectory: a resumed run equals an uninterrupted one with the same
-// --checkpoint-every.
+// protocol's plain-data state and the mark of the rows' journal (<out>/rows.journal: each row is
+// appended once as it is recorded, so a checkpoint's size does not grow with the run); capturing a
+// state forces a neighbour rebuild, so the cadence is part of the trajectory: a resumed run equals
+// an uninterrupted one with the same --checkpoint-every.
 
 #include <algorithm>
 #include <chrono>
@@ -34,6 +35,7 @@
 #include "powdem/io/checkpoint.hpp"
 #include "powdem/io/history_csv.hpp"
 #include "powdem/io/lammps_dump.hpp"
+#include "powdem/io/record_journal.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 #include "powdem/packing/random_packing.hpp"
 #include "powdem/simulation/simulation.hpp"
@@ -147,8 +149,10 @@ public:
             std::fprintf(stderr, "powdem-compact: resumed at step %llu, stage %s\n", (unsigned long long)sim_->step_count(), current_stage());
         }
         stage_t0_ = Clock::now();
+        open_journal();
         auto observer = [this](const Sim& sim, std::size_t k) {
             rows_.push_back(powdem::observe(sim, std::uint32_t(k + 1), initial_cell()));
+            if (journal_.is_open()) journal_.append(rows_.back());
             protocol_.record(rows_.back(), k);
         };
         try {
@@ -193,8 +197,28 @@ private:
         rows_.push_back(powdem::observe(*sim_, 0, initial_cell()));
     }
 
+    fs::path journal_file() const { return out_ / "rows.journal"; }
+
+    // The rows go to rows.journal as they are recorded, when checkpoints will mark it. Resumed, it
+    // is cut to the rows of the checkpoint (those recorded after it are recorded again); else it
+    // starts with the rows so far (the first one, or those of --from-compacted's file).
+    void open_journal() {
+        if (resumed_mark_) {
+            rows_ = journal_.resume(journal_file(), *resumed_mark_);
+        } else if (s_.checkpoint_every > 0) {
+            journal_.create(journal_file());
+            journal_.append(rows_);
+        }
+    }
+
+    // Where a checkpoint keeps the rows: the run's own checkpoints, only the journal's mark (the
+    // journal synced first, so the mark never names a row that is not on disk); the
+    // --save-compacted file, read by runs in other folders, the rows themselves (written once).
+    enum class RowsIn { journal, checkpoint };
+
     // Checkpoint files: the state plus the tool's records and the protocol's state, as bytes.
-    void save(const fs::path& file, const powdem::StagePosition& at, const char* inputs_name, const ordered_json& inputs) {
+    void save(const fs::path& file, const powdem::StagePosition& at, const char* inputs_name, const ordered_json& inputs,
+              RowsIn rows) {
         const auto st = sim_->capture_state();
         clocks_.stage += seconds_since(stage_t0_);
         stage_t0_ = Clock::now();
@@ -204,7 +228,11 @@ private:
         c.put_value("powdem.compaction_protocol", protocol_.state());
         c.put_value("powdem-compact.initial_cell", initial_cell_);
         c.put_value("powdem-compact.clocks", Clocks{clocks_.before + seconds_since(t_start_), clocks_.stage});
-        c.put_values("powdem-compact.rows", rows_);
+        if (rows == RowsIn::journal) {
+            c.put_value("powdem-compact.rows_journal", journal_.sync());
+        } else {
+            c.put_values("powdem-compact.rows", rows_);
+        }
         c.put_values("powdem-compact.stages", reports_);
         powdem::save_checkpoint(file, st, c);
     }
@@ -224,7 +252,13 @@ private:
         protocol_.restore(ck.sections.template get_value<powdem::CompactionProtocolState>("powdem.compaction_protocol"));
         initial_cell_ = ck.sections.template get_value<std::array<double, 9>>("powdem-compact.initial_cell");
         clocks_ = ck.sections.template get_value<Clocks>("powdem-compact.clocks");
-        rows_ = ck.sections.template get_values<powdem::Observation>("powdem-compact.rows");
+        if (s_.resume && ck.sections.contains("powdem-compact.rows_journal")) {
+            // Checked here, before anything is written; cut to the mark when the run starts.
+            resumed_mark_ = ck.sections.template get_value<powdem::JournalMark>("powdem-compact.rows_journal");
+            rows_ = powdem::RecordJournal<powdem::Observation>::read(journal_file(), *resumed_mark_);
+        } else {  // --from-compacted's file, or a checkpoint written before the journal: the rows inline
+            rows_ = ck.sections.template get_values<powdem::Observation>("powdem-compact.rows");
+        }
         reports_ = ck.sections.template get_values<StageReport>("powdem-compact.stages");
         at_ = ck.sections.template get_value<powdem::StagePosition>("powdem.stage_position");
         // The species the state was captured with (restore_state compares them).
@@ -236,7 +270,9 @@ private:
 
 public:
     // The hook of run_stages(): reports, VTK, progress, checkpoints (--checkpoint-every, --stop-after).
-    void checkpoint(Sim&, const powdem::StagePosition& at) { save(out_ / "checkpoint.ckpt", at, "powdem-compact.scene", physics_inputs(s_)); }
+    void checkpoint(Sim&, const powdem::StagePosition& at) {
+        save(out_ / "checkpoint.ckpt", at, "powdem-compact.scene", physics_inputs(s_), RowsIn::journal);
+    }
     powdem::HookReply operator()(const Sim& sim, const powdem::StageEvent& ev) {
         at_ = {ev.stage, ev.stage_steps, true};
         if (ev.kind == powdem::StageEventKind::begun) {
@@ -260,7 +296,9 @@ public:
             r = {r.stage, r.rate, signed_rate(sim.velocity_gradient()), ev.stage_steps, r.d_start, double(sim.relative_density()),
                  double(sim.mean_pressure()), double(sim.coordination()), clocks_.stage + seconds_since(stage_t0_)};
             const bool compacted = protocol_.phase(ev.stage) == powdem::ProtocolPhase::compaction;  // at D0: --save-compacted
-            if (compacted && !s_.save_compacted.empty()) save(s_.save_compacted, {ev.stage + 1, 0, false}, "powdem-compact.compaction", compaction_inputs(s_));
+            if (compacted && !s_.save_compacted.empty()) {
+                save(s_.save_compacted, {ev.stage + 1, 0, false}, "powdem-compact.compaction", compaction_inputs(s_), RowsIn::checkpoint);
+            }
         }
         return powdem::HookReply::proceed;
     }
@@ -308,6 +346,8 @@ private:
     std::unique_ptr<Sim> sim_;
     std::vector<std::string> names_;
     std::vector<powdem::Observation> rows_;
+    powdem::RecordJournal<powdem::Observation> journal_;  // rows_ on disk, with --checkpoint-every
+    std::optional<powdem::JournalMark> resumed_mark_;      // the journal's mark in the checkpoint resumed
     std::vector<StageReport> reports_;
     std::array<double, 9> initial_cell_{};
     powdem::StagePosition at_;

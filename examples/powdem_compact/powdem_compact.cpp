@@ -6,7 +6,9 @@
 //   powdem-compact --scene my_scene.toml --out run1  # every option from a file, the command line overriding it
 //
 // Writes <out>/summary.json, history.csv, scene.toml (the resolved options: rerun with --scene),
-// pressure_density.png (Fig. 4) and, closed die, stress_strain.png (Fig. 9).
+// pressure_density.png (Fig. 4) and, closed die, stress_strain.png (Fig. 9); with
+// --checkpoint-every, checkpoint.ckpt and rows.journal (the observation rows, appended as they are
+// recorded; each checkpoint marks how many of them it covers).
 // The law is assembled from the scene: no adhesion term with w = 0, no tangential force with
 // mu = 0, Hertz alone when every particle is elastic; the run prints which law it assembled.
 // Exit codes: 0 done, 1 simulation failure or output error, 2 bad input, 4 stopped by --stop-after
@@ -53,11 +55,13 @@ void make_plots(const Scene& s) {
 
 // The files of a run: a folder holding any of them holds a run (refused without --resume or --force).
 const std::vector<std::string> run_files = {"summary.json", "history.csv", "scene.toml", "checkpoint.ckpt",
-                                            "pressure_density.png", "stress_strain.png"};
+                                            "rows.journal", "pressure_density.png", "stress_strain.png"};
 
 // Every check first (inputs, the packing or the checkpoint to resume, --out and --save-compacted
 // writable), then the folder is claimed (locked), then the run writes scene.toml, checkpoints,
-// history.csv and, last, summary.json, each through a temporary file renamed into place.
+// history.csv and, last, summary.json, each through a temporary file renamed into place. Only
+// rows.journal is appended to instead: each checkpoint marks how much of it counts, and --resume
+// cuts off the rest.
 template <class Normal, class Tangential>
 void run_with(const Scene& s, Normal normal, Tangential tangential, const std::string& law) {
     using Model = powdem::ContactModel<Normal, Tangential>;

@@ -82,6 +82,7 @@
 #include "powdem/io/lammps_data.hpp"
 #include "powdem/io/lammps_dump.hpp"
 #include "powdem/io/output_folder.hpp"
+#include "powdem/io/record_journal.hpp"
 #include "powdem/io/vtk_snapshot.hpp"
 
 #include "powdem/simulation/energy_ledger.hpp"
