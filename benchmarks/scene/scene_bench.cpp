@@ -5,6 +5,9 @@
 //   powdem_scene_bench --particles N --density D --law hertz|adhesive --threads T --steps S
 //                      [--warmup W] [--seed K] [--json FILE] [--cache-dir DIR] [--energy]
 //                      [--checkpoint-cost DIR]
+//   powdem_scene_bench --lammps-data FILE [--restitution E] [--tsuji-fit] [--spin-lever-arm radius]
+//                      --threads T --steps S ...
+//   (either form: [--strain-rate R], default -5 1/s)
 //
 // The scene (peers' lmp_bench.in / lmp_compress.in): monosize spheres d = 300 um, E = 70 GPa,
 // nu = 0.3, rho = 2700 kg/m^3, no mass scaling, fixed dt = 2e-8 s, neighbour skin 0.1 d, triply
@@ -21,6 +24,18 @@
 //             D = 0.70, so contacts are plastic, and under the jitter of a quasi-static run they
 //             switch between plastic loading and adhesive elastic unloading: the JSON reports how
 //             many contacts are in each state at the end.
+//   --lammps-data FILE: the peers' identical scene (issue 13, part 3). The run starts from the
+//             positions, velocities and spins of LAMMPS's `write_data` FILE (the end of the peers'
+//             compression, benchmarks/peers/identical_scene.py) and models what the peers' deck
+//             does: Hertz with Tsuji's dashpot (NormalDashpot) of restitution E (0.5), Coulomb
+//             friction mu = 0.1 with LAMMPS's Mindlin stiffness k_t = 8 G_pq a (stiffness ratio
+//             2 (1 - nu) / (2 - nu) against 2 E_pq a), rotations, no other damping. --tsuji-fit
+//             gives the dashpot the factor of LAMMPS's polynomial fit of alpha(E) instead of the
+//             exact one (the peers' deck then and powdem damp alike); --spin-lever-arm radius takes
+//             the spin into the sliding velocity at r, as LAMMPS does (powdem's default: r - h/2,
+//             the torque's arm; SimulationSettings::spin_lever_arm). No contact history is read,
+//             as LAMMPS's read_data keeps none. Reported in addition: the translational kinetic
+//             energy (LAMMPS's `ke`) and the rotational one.
 // Preparation (not timed): random sequential addition at D = 0.35 (seeded), compaction at
 // 1e4 1/s while a loose gas (to 0.50), then 1e3 1/s to D, then 2000 settling steps at the slow
 // rate. The prepared state is cached as a powdem checkpoint in --cache-dir (keyed by law, N, D,
@@ -58,8 +73,20 @@ using namespace powdem;
 using T = double;
 using HertzModel = ContactModel<Hertz<T>, CoulombFriction<T>>;
 using AdhesiveModel = ContactModel<ElasticPlasticAdhesive<T>, CoulombFriction<T>>;
+using PeerModel = ContactModel<NormalDashpot<Hertz<T>>, CoulombFriction<T>>;  // --lammps-data
+
+// The peers' scene integrates spins and damps only at the contacts; powdem's own scenes damp
+// every particle (Cundall) and carry no spin.
 template <class Model>
-using Sim = Simulation<Model, LocalDamping<T>>;
+struct SimOf {
+    using type = Simulation<Model, LocalDamping<T>>;
+};
+template <>
+struct SimOf<PeerModel> {
+    using type = Simulation<PeerModel, NoDamping<T>, true>;
+};
+template <class Model>
+using Sim = typename SimOf<Model>::type;
 
 constexpr T radius = 150e-6;
 constexpr T time_step = 2e-8;
@@ -81,17 +108,36 @@ struct Options {
     std::string cache_dir;
     bool energy = false;
     std::string checkpoint_dir;  // --checkpoint-cost: where the measured checkpoint is written
+    std::string lammps_data;     // --lammps-data: the peers' identical scene from this file
+    T restitution = 0.5;         // its dashpot's e
+    bool tsuji_fit = false;      // its dashpot's alpha from LAMMPS's polynomial fit
+    T strain_rate = slow_rate;   // of the warm-up and timed steps (1/s, each axis)
+    std::string spin_lever_arm = "contact-point";  // --lammps-data: "radius" is LAMMPS's
 };
 
+constexpr T poisson_ratio = 0.3;
+// LAMMPS's `tangential mindlin NULL` k_t = 8 G_pq a with 1/G_pq = 2 (2 - nu) / G for equal spheres,
+// against powdem's k_t = ratio 2 E_pq a with E_pq = E / (2 (1 - nu^2)).
+constexpr T mindlin_stiffness_ratio = T(2) * (T(1) - poisson_ratio) / (T(2) - poisson_ratio);
+
+// The restitution powdem's dashpot is built with: E itself, or (--tsuji-fit) the one whose exact
+// alpha is LAMMPS's fitted alpha(E).
+T dashpot_restitution(const Options& o) {
+    return o.tsuji_fit ? T(tsuji_restitution(tsuji_polynomial_factor(double(o.restitution)))) : o.restitution;
+}
+
 Material<T> material_of(const std::string& law) {
-    if (law == "hertz") return {70e9, 0.3, std::numeric_limits<T>::infinity(), 2700.0, 0.0};
-    return {70e9, 0.3, 400e6, 2700.0, 0.5};
+    if (law == "hertz") return {70e9, poisson_ratio, std::numeric_limits<T>::infinity(), 2700.0, 0.0};
+    return {70e9, poisson_ratio, 400e6, 2700.0, 0.5};
 }
 
 template <class Model>
-Model model_of() {
+Model model_of(const Options& o) {
     if constexpr (model_tracks_energy<Model>) {
-        return Model(model_of<typename Model::model_type>());
+        return Model(model_of<typename Model::model_type>(o));
+    } else if constexpr (std::is_same_v<Model, PeerModel>) {
+        return PeerModel{NormalDashpot<Hertz<T>>(Hertz<T>{}, dashpot_restitution(o)),
+                         CoulombFriction<T>{friction, mindlin_stiffness_ratio}};
     } else if constexpr (std::is_same_v<Model, HertzModel>) {
         return HertzModel{Hertz<T>{}, CoulombFriction<T>{friction}};
     } else {
@@ -105,14 +151,20 @@ SimulationSettings<T> settings_of(const Options& o) {
     s.skin_ratio = 0.2;  // 0.2 R = 0.1 d
     s.threads = static_cast<int>(o.threads);
     s.reorder_particles = true;  // cell order at rebuilds: what makes 32000 particles cost what 500 do
+    s.spin_lever_arm = o.spin_lever_arm == "radius" ? SpinLeverArm::radius : SpinLeverArm::contact_point;
     return s;
 }
 
 template <class Model>
 std::unique_ptr<Sim<Model>> make_sim(const Options& o, const PeriodicCell<T>& cell, std::span<const Vector3<T>> x,
                                      std::span<const T> r, std::span<const std::uint32_t> species) {
-    return std::make_unique<Sim<Model>>(model_of<Model>(), SpeciesTable<T>({material_of(o.law)}), cell, x, r, species,
-                                        LocalDamping<T>(damping), settings_of(o));
+    if constexpr (std::is_same_v<Model, PeerModel>) {
+        return std::make_unique<Sim<Model>>(model_of<Model>(o), SpeciesTable<T>({material_of(o.law)}), cell, x, r, species,
+                                            NoDamping<T>{}, settings_of(o));
+    } else {
+        return std::make_unique<Sim<Model>>(model_of<Model>(o), SpeciesTable<T>({material_of(o.law)}), cell, x, r, species,
+                                            LocalDamping<T>(damping), settings_of(o));
+    }
 }
 
 std::filesystem::path cache_path(const Options& o) {
@@ -152,12 +204,38 @@ std::unique_ptr<Sim<Model>> compact(const Options& o) {
     return sim;
 }
 
+// The peers' packing as LAMMPS wrote it: one species of the scene's material (its density must
+// be the file's), positions, velocities (LAMMPS's v, the fluctuation about the box's affine
+// motion under `remap x`) and spins.
+std::unique_ptr<Sim<PeerModel>> from_lammps_data(const Options& o) {
+    std::ifstream in(o.lammps_data);
+    if (!in) throw std::runtime_error("--lammps-data: cannot open '" + o.lammps_data + "'");
+    const LammpsData d = read_lammps_data(in, o.lammps_data);
+    const T rho = material_of(o.law).mass_density;
+    for (std::size_t i = 0; i < d.id.size(); ++i) {
+        if (d.type[i] != 1 || std::abs(d.density[i] - rho) > 1e-9 * rho) {
+            throw std::runtime_error("--lammps-data '" + o.lammps_data + "': atom " + std::to_string(d.id[i]) + " has type " +
+                                     std::to_string(d.type[i]) + " and density " + std::to_string(d.density[i]) +
+                                     "; the scene has one type of density " + std::to_string(rho) + " kg/m^3");
+        }
+    }
+    const std::vector<std::uint32_t> species(d.id.size(), 0u);
+    auto sim = make_sim<PeerModel>(o, PeriodicCell<T>(d.cell), d.position, d.radius, species);
+    sim->set_velocities(d.velocity);
+    sim->set_angular_velocities(d.angular_velocity);
+    return sim;
+}
+
 template <class Model>
 std::unique_ptr<Sim<Model>> prepare(const Options& o, nlohmann::json& info) {
     const auto start = std::chrono::steady_clock::now();
     std::unique_ptr<Sim<Model>> sim;
     std::string how = "off";
-    if (!o.cache_dir.empty()) {
+    if constexpr (std::is_same_v<Model, PeerModel>) {
+        sim = from_lammps_data(o);
+        info["lammps_data"] = o.lammps_data;
+        how = "lammps-data";
+    } else if (!o.cache_dir.empty()) {
         const auto path = cache_path(o);
         info["cache_file"] = path.string();
         if (std::filesystem::exists(path)) {
@@ -183,10 +261,10 @@ std::unique_ptr<Sim<Model>> prepare(const Options& o, nlohmann::json& info) {
     return sim;
 }
 
-template <class Model>
-nlohmann::json normal_states(const Sim<Model>& sim) {
+template <class S>
+nlohmann::json normal_states(const S& sim) {
     nlohmann::json out = nlohmann::json::object();
-    if constexpr (requires(const typename Model::history_type& h) { h.normal.state; }) {
+    if constexpr (requires(const typename S::history_type& h) { h.normal.state; }) {
         std::array<std::size_t, 6> count{};
         sim.for_each_listed_pair([&](std::size_t, std::size_t, const auto&, const auto& h) {
             ++count[static_cast<std::size_t>(h.normal.state)];
@@ -206,8 +284,8 @@ double process_cpu_seconds() {
 
 // FNV-1a 64 of the final positions and velocities in particle order: equal checksums mean a
 // bit-identical trajectory (thread counts, optimisations that must not change the physics).
-template <class Model>
-std::string state_checksum(const Sim<Model>& sim) {
+template <class S>
+std::string state_checksum(const S& sim) {
     std::uint64_t h = 14695981039346656037ull;
     auto mix = [&](const auto& v) {
         const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
@@ -224,7 +302,7 @@ template <class Model>
 nlohmann::json run_scene(const Options& o) {
     nlohmann::json prep;
     auto sim = prepare<Model>(o, prep);
-    sim->set_velocity_gradient(slow_rate * Matrix3<T>::Identity());
+    sim->set_velocity_gradient(o.strain_rate * Matrix3<T>::Identity());
     sim->advance(o.warmup);
 
     const std::uint64_t builds_before = sim->neighbours().build_count();
@@ -237,7 +315,7 @@ nlohmann::json run_scene(const Options& o) {
     const double cpu = process_cpu_seconds() - cpu_start;
     const std::size_t contacts_after = sim->contacts_in_touch();
 
-    const double n = static_cast<double>(o.particles);
+    const double n = static_cast<double>(sim->particles().size());
     const double steps = static_cast<double>(o.steps);
     const double contacts = 0.5 * static_cast<double>(contacts_before + contacts_after);
     const std::size_t rss = powdem_scene::peak_rss_bytes();
@@ -247,7 +325,7 @@ nlohmann::json run_scene(const Options& o) {
     j["powdem_version"] = std::to_string(version_major) + "." + std::to_string(version_minor) + "." +
                           std::to_string(version_patch);
     j["law"] = o.law;
-    j["particles"] = o.particles;
+    j["particles"] = sim->particles().size();
     j["density_target"] = o.density;
     j["density_start"] = density_before;
     j["density_end"] = sim->relative_density();
@@ -256,6 +334,7 @@ nlohmann::json run_scene(const Options& o) {
     j["warmup"] = o.warmup;
     j["seed"] = o.seed;
     j["time_step"] = sim->time_step();
+    j["strain_rate"] = o.strain_rate;
     j["wall_seconds"] = wall;
     j["us_per_particle_step"] = wall * 1e6 / (n * steps);
     // CPU time of all threads: on a loaded shared machine the steadier figure for 1 thread.
@@ -276,7 +355,22 @@ nlohmann::json run_scene(const Options& o) {
                     {"compiler", powdem_scene::compiler()}};
     j["preparation"] = prep;
     j["energy_books"] = o.energy;
-    if (!o.checkpoint_dir.empty()) j["checkpoint"] = checkpoint_cost(o, *sim);
+    const auto& p = sim->particles();
+    double translational = 0;  // LAMMPS's thermo `ke`: (1/2) sum m v^2 of the atoms' v
+    for (std::size_t i = 0; i < p.size(); ++i) translational += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
+    j["kinetic_energy_translational"] = translational;
+    j["kinetic_energy_rotational"] = sim->kinetic_energy() - translational;
+    if constexpr (std::is_same_v<Model, PeerModel>) {
+        const auto& dashpot = sim->model().normal();
+        j["scene"] = "lammps-data";
+        j["restitution_set"] = o.restitution;
+        j["tsuji_fit"] = o.tsuji_fit;
+        j["dashpot_restitution"] = dashpot.restitution();
+        j["dashpot_factor"] = dashpot.damping_factor();
+        j["tangential_stiffness_ratio"] = mindlin_stiffness_ratio;
+        j["spin_lever_arm"] = o.spin_lever_arm;
+    }
+    if (!o.checkpoint_dir.empty()) j["checkpoint"] = checkpoint_cost<Model>(o, *sim);
     if constexpr (Sim<Model>::tracks_energy) {
         const auto& l = sim->energy_ledger();
         j["energy"] = {{"cell_work", l.cell_work}, {"residual", l.residual()}, {"damping", l.dissipated.damping},
@@ -318,7 +412,7 @@ nlohmann::json checkpoint_cost(const Options& o, Sim<Model>& sim) {
     }
     const double bytes = static_cast<double>(std::filesystem::file_size(path));
     std::filesystem::remove(path);
-    const double n = static_cast<double>(o.particles);
+    const double n = static_cast<double>(sim.particles().size());
     return {{"bytes_per_particle", bytes / n},
             {"capture_us_per_particle", capture * 1e6 / n},
             {"write_us_per_particle", write * 1e6 / n},
@@ -368,8 +462,30 @@ int main(int argc, char** argv) {
     app.add_option("--checkpoint-cost", o.checkpoint_dir,
                    "also measure a checkpoint of the final state, written in this existing folder")
         ->check(CLI::ExistingDirectory);
+    auto* data = app.add_option("--lammps-data", o.lammps_data,
+                                "the peers' identical scene: start from this LAMMPS data file (Tsuji dashpot, Mindlin "
+                                "spring, rotations; --law hertz)")
+                     ->check(CLI::ExistingFile);
+    app.add_option("--restitution", o.restitution, "--lammps-data: the dashpot's coefficient of restitution")
+        ->check(CLI::Range(0.01, 1.0))
+        ->needs(data);
+    app.add_option("--spin-lever-arm", o.spin_lever_arm,
+                   "--lammps-data: the spin's lever arm in the sliding velocity, r - h/2 (contact-point, powdem's) or r "
+                   "(radius, LAMMPS's pair_style granular)")
+        ->check(CLI::IsMember({"contact-point", "radius"}))
+        ->needs(data);
+    app.add_flag("--tsuji-fit", o.tsuji_fit, "--lammps-data: the dashpot's alpha from LAMMPS's polynomial fit of alpha(e)")
+        ->needs(data);
+    app.add_option("--strain-rate", o.strain_rate,
+                   "strain rate of the warm-up and timed steps along each axis, 1/s (the peers' erate)")
+        ->check(CLI::Range(-100.0, 100.0));
     o.cache_dir = (std::filesystem::temp_directory_path() / "powdem-scene-cache").string();
     CLI11_PARSE(app, argc, argv);
+    if (!o.lammps_data.empty() && (o.law != "hertz" || o.energy)) {
+        std::cerr << "powdem_scene_bench: --lammps-data runs the peers' Hertz scene: --law = " << o.law
+                  << (o.energy ? " with --energy" : "") << " is not allowed with it (allowed: --law hertz, no --energy)\n";
+        return 2;
+    }
 
     if (o.threads != 1 && !parallel_available) {
         std::cerr << "powdem_scene_bench: --threads = " << o.threads
@@ -377,7 +493,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        const nlohmann::json j = o.law == "hertz" ? (o.energy ? run_scene<EnergyTracking<HertzModel>>(o) : run_scene<HertzModel>(o))
+        const nlohmann::json j = !o.lammps_data.empty() ? run_scene<PeerModel>(o)
+                                 : o.law == "hertz" ? (o.energy ? run_scene<EnergyTracking<HertzModel>>(o) : run_scene<HertzModel>(o))
                                                   : (o.energy ? run_scene<EnergyTracking<AdhesiveModel>>(o) : run_scene<AdhesiveModel>(o));
         print_line(j);
         if (!o.json_path.empty()) {

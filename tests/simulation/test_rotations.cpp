@@ -90,3 +90,71 @@ TEST_CASE("powdem::cross is Eigen's cross product to the bit", "[simulation]") {
         REQUIRE(cross<float>(af, bf) == af.cross(bf));
     }
 }
+
+TEST_CASE("set_angular_velocities starts the spheres spinning, and a bad list is refused by name", "[simulation][rotations]") {
+    auto sim = grazing_pair<true>();
+    const std::array<Vector3<double>, 2> w{Vector3<double>(0, 0, 50.0), Vector3<double>(10.0, 0, 0)};
+    const double translational = sim.kinetic_energy();
+    sim.set_angular_velocities(w);
+    const auto& p = sim.particles();
+    REQUIRE(p.angular_velocity[0] == w[0]);
+    REQUIRE(p.angular_velocity[1] == w[1]);
+    // kinetic_energy() counts the spin: (1/2) I w^2 per sphere on top of the translational part
+    // (1e-12: the sums' rounding).
+    const double spin = 0.5 * (p.moment_of_inertia(0) * w[0].squaredNorm() + p.moment_of_inertia(1) * w[1].squaredNorm());
+    REQUIRE(sim.kinetic_energy() == Approx(translational + spin).epsilon(1e-12));
+    // The spin about z moves the first sphere's contact point, so friction brakes it within a step.
+    sim.step();
+    REQUIRE(p.angular_velocity[0].z() != 50.0);
+
+    const std::array<Vector3<double>, 1> too_few{Vector3<double>::Zero()};
+    REQUIRE_THROWS_WITH(sim.set_angular_velocities(too_few),
+                        Catch::Contains("angular_velocities has 1 entries, allowed exactly 2"));
+    const std::array<Vector3<double>, 2> bad{Vector3<double>::Zero(), Vector3<double>(0, std::nan(""), 0)};
+    REQUIRE_THROWS_WITH(sim.set_angular_velocities(bad), Catch::Contains("angular_velocities: the entry of particle 1 is not finite"));
+}
+
+TEST_CASE("spin_lever_arm: the spin enters the sliding velocity at r - h/2 by default, at r with SpinLeverArm::radius",
+          "[simulation][rotations]") {
+    // Two touching spheres at rest, the first spinning about z: in one step the friction spring
+    // stretches by arm w dt along y (the contact normal is x), arm = r - h/2 or r.
+    const double r = 1e-4, h = 2e-7, w = 40.0, dt = 1e-9;
+    const Material<double> glass{70e9, 0.25, std::numeric_limits<double>::infinity(), 2500, 0};
+    const std::array<Vector3<double>, 2> x{Vector3<double>(5e-4, 5e-4, 5e-4), Vector3<double>(5e-4 + 2 * r - h, 5e-4, 5e-4)};
+    const std::array<double, 2> radii{r, r};
+    const std::array<std::uint32_t, 2> species{0, 0};
+    auto elongation_after_one_step = [&](SpinLeverArm arm) {
+        SimulationSettings<double> settings;
+        settings.time_step = dt;
+        settings.spin_lever_arm = arm;
+        Sim<true> sim(Model{Hertz<double>{}, CoulombFriction<double>{0.3}}, SpeciesTable<double>({glass}),
+                      PeriodicCell<double>::cube(1e-3), x, radii, species, NoDamping<double>{}, settings);
+        const std::array<Vector3<double>, 2> spins{Vector3<double>(0, 0, w), Vector3<double>::Zero()};
+        sim.set_angular_velocities(spins);
+        sim.step();
+        double elongation = 0;
+        sim.for_each_listed_pair([&](std::size_t, std::size_t, const auto&, const auto& history) {
+            elongation = std::hypot(history.tangential.elongation[0], history.tangential.elongation[1],
+                                    history.tangential.elongation[2]);
+        });
+        return elongation;
+    };
+    // The half-step spin and the overlap move by O(dt) within the step (the normal force pushes
+    // the spheres apart by ~1e-6 of h here, the torque slows the spin by less): 1e-5 covers both
+    // and keeps the two arms, 1e-3 apart, well separated.
+    REQUIRE(elongation_after_one_step(SpinLeverArm::contact_point) == Approx((r - h / 2) * w * dt).epsilon(1e-5));
+    REQUIRE(elongation_after_one_step(SpinLeverArm::radius) == Approx(r * w * dt).epsilon(1e-5));
+
+    SimulationSettings<double> bad;
+    bad.spin_lever_arm = static_cast<SpinLeverArm>(7);
+    REQUIRE_THROWS_WITH(validated_settings(bad), Catch::Contains("spin_lever_arm = 7"));
+}
+
+TEST_CASE("spin_lever_arm is part of the fingerprint only when it is not the default", "[simulation][rotations]") {
+    SimulationSettings<double> s;
+    const ParameterFingerprint before = settings_fingerprint(s);
+    s.spin_lever_arm = SpinLeverArm::radius;
+    const ParameterFingerprint after = settings_fingerprint(s);
+    REQUIRE(after.entries().size() == before.entries().size() + 1);
+    REQUIRE(after.entries().back().name == "settings.spin_lever_arm");
+}

@@ -44,6 +44,8 @@ struct PairForceInputs {
     const PeriodicCell<T>& cell;            ///< current lattice vectors (images of the pairs)
     const Matrix3<T>& velocity_gradient;    ///< L: the affine velocity across a branch
     T time_step;                            ///< dt of the tangential increments
+    /// Rotations: the spin's lever arm is r - this x h (1/2 or 0, SimulationSettings::spin_lever_arm).
+    T spin_arm_overlap_share = T(0.5);
 };
 
 /// The buffers and loops of the force evaluation for one Simulation<Model, Damping, Rotations>.
@@ -58,14 +60,13 @@ public:
     static constexpr std::size_t pair_block = 2048;
     static constexpr std::size_t particle_block = 512;  ///< see pair_block
 
-    /// One thread adds each pair force straight to its particles; several (or rotations, whose
-    /// torques are gathered) write per-entry forces and gather them. Both add in the same order.
-    /// The direct form saves the buffer's write and scattered read (1.2-1.6x at N = 32000), and
-    /// needs neither the buffer nor the layout's incidence lists. "One thread" is what the pair
-    /// loop really uses (loop_threads, core/parallel.hpp): a small list runs serially whatever
-    /// `threads` allows.
+    /// One thread adds each pair force (and torque) straight to its particles; several write
+    /// per-entry forces and torques and gather them. Both add in the same order. The direct form
+    /// saves the buffers' writes and scattered reads (1.2-1.6x at N = 32000), and needs neither the
+    /// buffers nor the layout's incidence lists. "One thread" is what the pair loop really uses
+    /// (loop_threads, core/parallel.hpp): a small list runs serially whatever `threads` allows.
     [[nodiscard]] static constexpr bool direct_scatter(int threads, std::size_t pairs) noexcept {
-        return loop_threads(threads, block_count(pairs, pair_block)) == 1 && !Rotations;
+        return loop_threads(threads, block_count(pairs, pair_block)) == 1;
     }
 
     /// Rebuilds the per-entry layout and buffers after a neighbour build. Returns
@@ -77,8 +78,10 @@ public:
         const std::size_t bad = layout_.build(list, cell, particles.position, gathered);
         if (gathered) pair_force_.resize(pairs);
         if constexpr (Rotations) {
-            pair_torque_first_.resize(pairs);
-            pair_torque_second_.resize(pairs);
+            if (gathered) {
+                pair_torque_first_.resize(pairs);
+                pair_torque_second_.resize(pairs);
+            }
         }
         pair_blocks_.resize(std::max<std::size_t>(1, block_count(pairs, pair_block)));
         particle_energy_.resize(std::max<std::size_t>(1, block_count(particles.size(), particle_block)));
@@ -94,7 +97,10 @@ public:
     PairBlockSums<T> evaluate(const PairForceInputs<Model>& in, T max_overlap_ratio, int threads) {
         const std::size_t pairs = in.list.num_pairs();
         const bool direct = direct_scatter(threads, pairs);
-        if (direct) std::fill(in.particles.force.begin(), in.particles.force.end(), Vector3<T>::Zero());
+        if (direct) {
+            std::fill(in.particles.force.begin(), in.particles.force.end(), Vector3<T>::Zero());
+            if constexpr (Rotations) std::fill(in.particles.torque.begin(), in.particles.torque.end(), Vector3<T>::Zero());
+        }
         parallel_blocks(pairs, pair_block, direct ? 1 : threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
             pair_blocks_[b] = block_forces(in, begin, end, direct, max_overlap_ratio);
         });
@@ -140,10 +146,12 @@ public:
                 }
                 const Vector3<T> f = force[i];
                 if constexpr (Rotations) {
-                    Vector3<T> t = Vector3<T>::Zero();
-                    for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) t += pair_torque_second_[inc[q]];
-                    for (std::size_t p = rows[i]; p < rows[i + 1]; ++p) t += pair_torque_first_[p];
-                    particles.torque[i] = t;
+                    if (gather) {
+                        Vector3<T> t = Vector3<T>::Zero();
+                        for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) t += pair_torque_second_[inc[q]];
+                        for (std::size_t p = rows[i]; p < rows[i + 1]; ++p) t += pair_torque_first_[p];
+                        particles.torque[i] = t;
+                    }
                 }
                 if (kick_dt > T(0)) {
                     damped_half_kick(v[i], f, m[i], half, damping);
@@ -210,7 +218,7 @@ private:
                 Vector3<T>* out = pair_force_.data();
                 for (int k = 0; k < n; ++k) out[start + static_cast<std::size_t>(k)] = Vector3<T>(s.fx[k], s.fy[k], s.fz[k]);
             }
-            if constexpr (Rotations) store_torques(in, s, start, n);
+            if constexpr (Rotations) store_torques(in, s, start, n, direct);
             // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
             block.stress.add_sum(lane_virial(s));
             block.touching += lane_count(s);
@@ -276,19 +284,21 @@ private:
         }
     }
 
-    // Stage 2, rotations: the contact point at the middle of the overlap, lever arms r - h/2 from
-    // each centre, adds (arm_i w_i + arm_j w_j) x n to the relative velocity.
+    // Stage 2, rotations: lever arms r - share h from each centre (share 1/2: the contact point at
+    // the middle of the overlap, the default) add (arm_i w_i + arm_j w_j) x n to the relative velocity.
+    // h/2 and h * 0.5 are the same bits, so the default is unchanged by the share.
     void add_spin(const PairForceInputs<Model>& in, Stage& s, std::size_t start, int n) const noexcept {
         const Particles<T>& particles = in.particles;
         const T* r = particles.radius.data();
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
+        const T share = in.spin_arm_overlap_share;
         for (int k = 0; k < n; ++k) {
             const std::size_t p = start + static_cast<std::size_t>(k);
             const std::size_t i = first[p], j = second[p];
             const Vector3<T> normal(s.law.normal_x[k], s.law.normal_y[k], s.law.normal_z[k]);
-            const T arm_i = r[i] - s.law.overlap[k] / T(2);
-            const T arm_j = r[j] - s.law.overlap[k] / T(2);
+            const T arm_i = r[i] - share * s.law.overlap[k];
+            const T arm_j = r[j] - share * s.law.overlap[k];
             const Vector3<T> spin = cross<T>(arm_i * particles.angular_velocity[i] + arm_j * particles.angular_velocity[j], normal);
             s.relative_x[k] += spin[0];
             s.relative_y[k] += spin[1];
@@ -343,23 +353,30 @@ private:
     }
 
     // Rotations: the torques of the tangential force about each centre (the normal force passes
-    // through it), per entry.
-    void store_torques(const PairForceInputs<Model>& in, const Stage& s, std::size_t start, int n) noexcept {
+    // through it), per entry: added straight to the particles (direct, serial; in the gather's
+    // order, as the forces) or stored for gather_and_kick.
+    void store_torques(const PairForceInputs<Model>& in, const Stage& s, std::size_t start, int n, bool direct) noexcept {
         const T* r = in.particles.radius.data();
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
+        Vector3<T>* torque = in.particles.torque.data();
         for (int k = 0; k < n; ++k) {
             const std::size_t p = start + static_cast<std::size_t>(k);
+            Vector3<T> on_first = Vector3<T>::Zero(), on_second = Vector3<T>::Zero();
             if constexpr (Model::has_tangential) {
                 const Vector3<T> normal(s.law.normal_x[k], s.law.normal_y[k], s.law.normal_z[k]);
                 const Vector3<T> moment =
                     cross<T>(normal, Vector3<T>(s.law.tangential_x[k], s.law.tangential_y[k], s.law.tangential_z[k]));
                 const T keep = s.law.touching[k] > T(0) ? T(1) : T(0);
-                pair_torque_first_[p] = keep * (r[first[p]] - s.law.overlap[k] / T(2)) * moment;
-                pair_torque_second_[p] = keep * (r[second[p]] - s.law.overlap[k] / T(2)) * moment;
+                on_first = keep * (r[first[p]] - s.law.overlap[k] / T(2)) * moment;
+                on_second = keep * (r[second[p]] - s.law.overlap[k] / T(2)) * moment;
+            }
+            if (direct) {
+                torque[first[p]] += on_first;
+                torque[second[p]] += on_second;
             } else {
-                pair_torque_first_[p].setZero();
-                pair_torque_second_[p].setZero();
+                pair_torque_first_[p] = on_first;
+                pair_torque_second_[p] = on_second;
             }
         }
     }

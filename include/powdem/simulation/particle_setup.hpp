@@ -10,6 +10,7 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/contact/species_table.hpp"
@@ -108,16 +109,19 @@ inline void require_particle_index(std::size_t i, std::size_t n) {
 }
 
 /// Throws invalid_parameter unless `velocities` holds n finite velocities (the first index
-/// of `velocities` is particle `first`, for the messages).
+/// of `velocities` is particle `first`, for the messages; `name` is the parameter's, e.g.
+/// "angular_velocities").
 template <Real T>
-void require_finite_velocities(std::span<const Vector3<T>> velocities, std::size_t n, std::size_t first = 0) {
+void require_finite_velocities(std::span<const Vector3<T>> velocities, std::size_t n, std::size_t first = 0,
+                               std::string_view name = "velocities") {
     if (velocities.size() != n) {
-        throw invalid_parameter("powdem: velocities has " + std::to_string(velocities.size()) + " entries, allowed exactly " +
-                                std::to_string(n));
+        throw invalid_parameter("powdem: " + std::string(name) + " has " + std::to_string(velocities.size()) +
+                                " entries, allowed exactly " + std::to_string(n));
     }
     for (std::size_t i = 0; i < velocities.size(); ++i) {
         if (!velocities[i].allFinite()) {
-            throw invalid_parameter("powdem: velocity of particle " + std::to_string(first + i) + " is not finite");
+            throw invalid_parameter("powdem: " + std::string(name) + ": the entry of particle " + std::to_string(first + i) +
+                                    " is not finite");
         }
     }
 }

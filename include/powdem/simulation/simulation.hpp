@@ -144,6 +144,18 @@ public:
         if constexpr (tracks_energy) book_imposed_velocities(kinetic_before);
     }
 
+    /// All angular velocities at once (rad/s), e.g. to continue another code's run; only with
+    /// Rotations = true. The energy books count the change as imposed, as for set_velocities.
+    void set_angular_velocities(std::span<const Vector3<T>> w)
+        requires Rotations
+    {
+        require_finite_velocities(w, particles_.size(), 0, "angular_velocities");
+        const T kinetic_before = tracks_energy ? particles_.kinetic_energy() : T(0);  // O(N): books only
+        std::copy(w.begin(), w.end(), particles_.angular_velocity.begin());
+        if (step_ == 0) update_time_step();
+        if constexpr (tracks_energy) book_imposed_velocities(kinetic_before);
+    }
+
     // ---- observables -------------------------------------------------------------------------
     /// Eq. 15 with the forces of the last step; compression positive. Not symmetric in general:
     /// with friction and without rotations the particles are not in moment equilibrium (0.8 % of
@@ -393,7 +405,8 @@ private:
     // The pair forces onto the particles, the Love-Weber sum and the contact count. With dt > 0
     // the gather pass also does the second half kick and returns the kinetic energy (else 0).
     T compute_forces(T kick_dt = T(0)) {
-        const PairForceInputs<Model> in{model_, store_, species_, uniform_, particles_, list_, cell_, velocity_gradient_, time_step_};
+        const PairForceInputs<Model> in{model_, store_, species_, uniform_, particles_, list_, cell_, velocity_gradient_, time_step_,
+                                        settings_.spin_lever_arm == SpinLeverArm::radius ? T(0) : T(0.5)};
         const PairBlockSums<T> sums = forces_.evaluate(in, settings_.max_overlap_ratio, threads_);
         stress_ = sums.stress;
         touching_ = sums.touching;

@@ -67,6 +67,9 @@ template <Real T>
     f.add("settings.time_step_update_every", s.time_step_update_every);
     f.add("settings.deformation", s.deformation);
     f.add("settings.reorder_particles", s.reorder_particles);
+    // Listed only when not the default, so that the checkpoints written before the setting existed
+    // (all with the default) still restore.
+    if (s.spin_lever_arm != SpinLeverArm::contact_point) f.add("settings.spin_lever_arm", s.spin_lever_arm);
     return f;
 }
 

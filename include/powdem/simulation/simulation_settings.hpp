@@ -4,13 +4,26 @@
 /// thresholds, deformation scheme, threads and particle re-ordering, and their validation.
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 #include "powdem/cell/affine_deformation.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem {
+
+/// Where a contact takes the spheres' spin into its sliding velocity (Rotations = true only):
+/// the relative velocity of the contact point adds (arm_p w_p + arm_q w_q) x n.
+enum class SpinLeverArm : std::uint8_t {
+    /// arm = r - h/2, the contact point at the middle of the overlap: the torque's own lever arm,
+    /// so the friction's work on the spins is what its spring stores and dissipates.
+    contact_point,
+    /// arm = r, each sphere's undeformed surface, while the torque still acts at r - h/2: what
+    /// LAMMPS's pair_style granular does. For reproducing such a code's runs step for step.
+    radius,
+};
 
 /// How a Simulation runs; every field has a working default. Checked by validated_settings().
 template <Real T>
@@ -31,6 +44,8 @@ struct SimulationSettings {
     /// Simulation::original_index() maps them back. Needs a reorderable history
     /// (history_is_reorderable, contact/contact_history.hpp).
     bool reorder_particles = false;
+    /// The spin's lever arm in the contact-point velocity (SpinLeverArm; rotations only).
+    SpinLeverArm spin_lever_arm = SpinLeverArm::contact_point;
 };
 
 /// The settings unchanged if every field is in its range; otherwise throws invalid_parameter
@@ -47,6 +62,10 @@ const SimulationSettings<T>& validated_settings(const SimulationSettings<T>& s) 
     require_in_range("threads", T(s.threads), T(0), Bound::closed, T(1024), Bound::closed);
     if (s.time_step_update_every == 0) {
         throw invalid_parameter("powdem: time_step_update_every = 0 is outside the allowed range [1, +inf)");
+    }
+    if (s.spin_lever_arm != SpinLeverArm::contact_point && s.spin_lever_arm != SpinLeverArm::radius) {
+        throw invalid_parameter("powdem: spin_lever_arm = " + std::to_string(int(s.spin_lever_arm)) +
+                                " is not a SpinLeverArm (allowed: contact_point, radius)");
     }
     return s;
 }

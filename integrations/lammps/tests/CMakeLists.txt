@@ -126,3 +126,17 @@ if(POWDEM_PYTHON3)
     set_tests_properties(lammps/nve_damped/rotations_${_rotations} PROPERTIES LABELS lammps TIMEOUT 120)
   endforeach()
 endif()
+
+# The identical scene of benchmarks/peers (issue 13, part 3): LAMMPS's own pair_style granular
+# (Hertz, Tsuji, Mindlin, nve/sphere) and powdem_scene_bench from one LAMMPS data file agree in Z,
+# P and the kinetic energies after the timed steps to 1 % (identical_scene.py's criterion; they
+# agree to 2e-4 here, while powdem's own spin lever arm, shown beside, moves the spin energy by
+# 24 %). Small and fast here; benchmarks/peers/RESULTS.md has the 4000-particle run and its cost.
+if(TARGET powdem_scene_bench AND POWDEM_PYTHON3)
+  add_test(NAME lammps/identical_scene
+           COMMAND "${POWDEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/../../../benchmarks/peers/identical_scene.py"
+                   --particles 500 --compression 0.1 --steps 500 --warmup 200 --repetitions 1
+                   --lammps "native=${_lmp}" --powdem-bench $<TARGET_FILE:powdem_scene_bench>
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/identical_scene")
+  set_tests_properties(lammps/identical_scene PROPERTIES LABELS lammps TIMEOUT 300)
+endif()
