@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "powdem/cell/periodic_cell.hpp"
@@ -173,6 +174,7 @@ public:
 
 private:
     using Stage = PairLanes<T>;
+    using SpinStage = std::conditional_t<Rotations, SpinLanes<T>, NoSpinLanes>;  // radii, spins, torques
     static constexpr int lane_width = Stage::width;
 
     // Entries [begin, end): their forces (direct: onto particles.force, serial only; else into
@@ -185,6 +187,7 @@ private:
         const auto shifts = PairLayout<T>::lattice_shifts(in.cell);
         PairBlockSums<T> block;
         Stage s;
+        SpinStage spin;
         if (uniform) {
             s.law.effective_radius.fill(in.uniform.pair().effective_radius);
             s.law.effective_modulus.fill(in.uniform.pair().effective_modulus);
@@ -196,9 +199,9 @@ private:
         for (std::size_t start = begin; start < end; start += lane_width) {
             const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
             s.law.size = n;
-            gather_lanes(in, s, shifts, start, n);
+            gather_lanes(in, s, spin, shifts, start, n);
             lane_normals(s);
-            if constexpr (Rotations && Model::has_tangential) add_spin(in, s, start, n);
+            if constexpr (Rotations && Model::has_tangential) lane_add_spin(s, spin, in.spin_arm_overlap_share);
             if constexpr (Model::has_tangential) lane_increments(s, in.time_step);
             if constexpr (model_sees_motion<Model>) lane_overlap_rates(s, in.time_step);
             evaluate_law(in, s, start, n);
@@ -218,7 +221,7 @@ private:
                 Vector3<T>* out = pair_force_.data();
                 for (int k = 0; k < n; ++k) out[start + static_cast<std::size_t>(k)] = Vector3<T>(s.fx[k], s.fy[k], s.fz[k]);
             }
-            if constexpr (Rotations) store_torques(in, s, start, n, direct);
+            if constexpr (Rotations) store_torques(in, s, spin, start, n, direct);
             // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
             block.stress.add_sum(lane_virial(s));
             block.touching += lane_count(s);
@@ -237,7 +240,8 @@ private:
     // Stage 1, per entry: branch vector through the image fixed at the build, and the relative
     // velocity of the first particle's contact point, fluctuations plus the affine field across
     // the branch (the image of j moves with L (x_i + branch)). Unused lanes: a pair far apart, at rest.
-    void gather_lanes(const PairForceInputs<Model>& in, Stage& s, const std::array<Vector3<T>, 27>& shifts,
+    // Rotations with a tangential law: also both radii and spins (SpinLanes).
+    void gather_lanes(const PairForceInputs<Model>& in, Stage& s, SpinStage& spin, const std::array<Vector3<T>, 27>& shifts,
                       std::size_t start, int n) const noexcept {
         const Vector3<T>* x = in.particles.position.data();
         const Vector3<T>* v = in.particles.velocity.data();
@@ -264,6 +268,17 @@ private:
                 s.relative_z[k] = relative[2];
             }
             if constexpr (model_sees_motion<Model>) s.law.effective_mass[k] = m[i] * m[j] / (m[i] + m[j]);
+            if constexpr (Rotations && Model::has_tangential) {
+                const Vector3<T>* w = in.particles.angular_velocity.data();
+                spin.radius_first[k] = r[i];
+                spin.radius_second[k] = r[j];
+                spin.wx_first[k] = w[i][0];
+                spin.wy_first[k] = w[i][1];
+                spin.wz_first[k] = w[i][2];
+                spin.wx_second[k] = w[j][0];
+                spin.wy_second[k] = w[j][1];
+                spin.wz_second[k] = w[j][2];
+            }
             if (!uniform) {
                 const PairProperties<T> pair = pair_properties_of(in.species, in.particles, i, j);
                 s.law.effective_radius[k] = pair.effective_radius;
@@ -280,29 +295,12 @@ private:
             s.radius_min[k] = T(1);
             s.relative_x[k] = s.relative_y[k] = s.relative_z[k] = T(0);
             if constexpr (model_sees_motion<Model>) s.law.effective_mass[k] = T(1);
+            if constexpr (Rotations && Model::has_tangential) {
+                spin.radius_first[k] = spin.radius_second[k] = T(1);
+                spin.wx_first[k] = spin.wy_first[k] = spin.wz_first[k] = T(0);
+                spin.wx_second[k] = spin.wy_second[k] = spin.wz_second[k] = T(0);
+            }
             if (!uniform) s.law.effective_radius[k] = s.law.effective_modulus[k] = T(1);
-        }
-    }
-
-    // Stage 2, rotations: lever arms r - share h from each centre (share 1/2: the contact point at
-    // the middle of the overlap, the default) add (arm_i w_i + arm_j w_j) x n to the relative velocity.
-    // h/2 and h * 0.5 are the same bits, so the default is unchanged by the share.
-    void add_spin(const PairForceInputs<Model>& in, Stage& s, std::size_t start, int n) const noexcept {
-        const Particles<T>& particles = in.particles;
-        const T* r = particles.radius.data();
-        const std::uint32_t* first = layout_.first().data();
-        const std::uint32_t* second = in.list.neighbours().data();
-        const T share = in.spin_arm_overlap_share;
-        for (int k = 0; k < n; ++k) {
-            const std::size_t p = start + static_cast<std::size_t>(k);
-            const std::size_t i = first[p], j = second[p];
-            const Vector3<T> normal(s.law.normal_x[k], s.law.normal_y[k], s.law.normal_z[k]);
-            const T arm_i = r[i] - share * s.law.overlap[k];
-            const T arm_j = r[j] - share * s.law.overlap[k];
-            const Vector3<T> spin = cross<T>(arm_i * particles.angular_velocity[i] + arm_j * particles.angular_velocity[j], normal);
-            s.relative_x[k] += spin[0];
-            s.relative_y[k] += spin[1];
-            s.relative_z[k] += spin[2];
         }
     }
 
@@ -352,11 +350,12 @@ private:
         }
     }
 
-    // Rotations: the torques of the tangential force about each centre (the normal force passes
-    // through it), per entry: added straight to the particles (direct, serial; in the gather's
-    // order, as the forces) or stored for gather_and_kick.
-    void store_torques(const PairForceInputs<Model>& in, const Stage& s, std::size_t start, int n, bool direct) noexcept {
-        const T* r = in.particles.radius.data();
+    // Rotations: the torques of the tangential force (stage 4b, lane_torques), added straight to
+    // the particles (direct, serial; in the gather's order, as the forces) or stored per entry for
+    // gather_and_kick. Without a tangential law there are none.
+    void store_torques(const PairForceInputs<Model>& in, const Stage& s, SpinStage& spin, std::size_t start, int n,
+                       bool direct) noexcept {
+        if constexpr (Model::has_tangential) lane_torques(s, spin);
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
         Vector3<T>* torque = in.particles.torque.data();
@@ -364,12 +363,8 @@ private:
             const std::size_t p = start + static_cast<std::size_t>(k);
             Vector3<T> on_first = Vector3<T>::Zero(), on_second = Vector3<T>::Zero();
             if constexpr (Model::has_tangential) {
-                const Vector3<T> normal(s.law.normal_x[k], s.law.normal_y[k], s.law.normal_z[k]);
-                const Vector3<T> moment =
-                    cross<T>(normal, Vector3<T>(s.law.tangential_x[k], s.law.tangential_y[k], s.law.tangential_z[k]));
-                const T keep = s.law.touching[k] > T(0) ? T(1) : T(0);
-                on_first = keep * (r[first[p]] - s.law.overlap[k] / T(2)) * moment;
-                on_second = keep * (r[second[p]] - s.law.overlap[k] / T(2)) * moment;
+                on_first = Vector3<T>(spin.tx_first[k], spin.ty_first[k], spin.tz_first[k]);
+                on_second = Vector3<T>(spin.tx_second[k], spin.ty_second[k], spin.tz_second[k]);
             }
             if (direct) {
                 torque[first[p]] += on_first;

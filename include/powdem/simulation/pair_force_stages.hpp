@@ -34,6 +34,21 @@ struct PairLanes {
     Column ratio;                              ///< stage 4: h / min(r) (0 out of touch)
 };
 
+/// Rotations: the radii and spins of each lane's two particles (gathered with the kinematics) and
+/// the torques on them (stage 4b). Lanes past the block's entries hold radius 1, no spin.
+template <Real T>
+struct SpinLanes {
+    using Column = typename PairLanes<T>::Column;  ///< one value per lane
+    Column radius_first, radius_second;            ///< r_i, r_j
+    Column wx_first, wy_first, wz_first;           ///< w_i (rad/s)
+    Column wx_second, wy_second, wz_second;        ///< w_j
+    Column tx_first, ty_first, tz_first;           ///< stage 4b: torque on the first particle
+    Column tx_second, ty_second, tz_second;        ///< stage 4b: torque on the second particle
+};
+
+/// The stand-in for SpinLanes in a run without rotations: nothing stored, nothing gathered.
+struct NoSpinLanes {};
+
 /// Partial results of one block of entries: its Love-Weber sum, contacts in touch and the worst
 /// overlap ratio above the threshold (0: none) with its pair.
 template <Real T>
@@ -61,6 +76,46 @@ inline void lane_normals(PairLanes<T>& s) noexcept {
         c.normal_y[k] = lane_select(apart, uy, T(0));
         c.normal_z[k] = lane_select(apart, uz, T(0));
         c.overlap[k] = s.radius_sum[k] - distance[k];
+    }
+}
+
+/// Stage 2a, rotations, all lanes: lever arms r - share h from each centre (share 1/2: the contact
+/// point at the middle of the overlap, SimulationSettings::spin_lever_arm) add
+/// (arm_i w_i + arm_j w_j) x n to the relative velocity. The arithmetic of Eigen's expression and
+/// of cross(), component by component: the same bits, without a 3-vector temporary per entry.
+template <Real T>
+inline void lane_add_spin(PairLanes<T>& s, const SpinLanes<T>& w, T share) noexcept {
+    const auto& c = s.law;
+    for (int k = 0; k < PairLanes<T>::width; ++k) {
+        const T arm_i = w.radius_first[k] - share * c.overlap[k];
+        const T arm_j = w.radius_second[k] - share * c.overlap[k];
+        const T ux = arm_i * w.wx_first[k] + arm_j * w.wx_second[k];
+        const T uy = arm_i * w.wy_first[k] + arm_j * w.wy_second[k];
+        const T uz = arm_i * w.wz_first[k] + arm_j * w.wz_second[k];
+        s.relative_x[k] += uy * c.normal_z[k] - uz * c.normal_y[k];
+        s.relative_y[k] += uz * c.normal_x[k] - ux * c.normal_z[k];
+        s.relative_z[k] += ux * c.normal_y[k] - uy * c.normal_x[k];
+    }
+}
+
+/// Stage 4b, rotations, all lanes: the torques of the tangential force about each centre, arm
+/// r - h/2 times n x t (the normal force passes through the centres), 0 out of touch.
+template <Real T>
+inline void lane_torques(const PairLanes<T>& s, SpinLanes<T>& w) noexcept {
+    const auto& c = s.law;
+    for (int k = 0; k < PairLanes<T>::width; ++k) {
+        const T mx = c.normal_y[k] * c.tangential_z[k] - c.normal_z[k] * c.tangential_y[k];
+        const T my = c.normal_z[k] * c.tangential_x[k] - c.normal_x[k] * c.tangential_z[k];
+        const T mz = c.normal_x[k] * c.tangential_y[k] - c.normal_y[k] * c.tangential_x[k];
+        const T keep = lane_select(c.touching[k] > T(0), T(1), T(0));
+        const T on_first = keep * (w.radius_first[k] - c.overlap[k] / T(2));
+        const T on_second = keep * (w.radius_second[k] - c.overlap[k] / T(2));
+        w.tx_first[k] = on_first * mx;
+        w.ty_first[k] = on_first * my;
+        w.tz_first[k] = on_first * mz;
+        w.tx_second[k] = on_second * mx;
+        w.ty_second[k] = on_second * my;
+        w.tz_second[k] = on_second * mz;
     }
 }
 
