@@ -67,10 +67,10 @@ def sha(path):
     return hashlib.sha256(Path(path).read_bytes()).hexdigest() if Path(path).exists() else None
 
 
-def check_failed_cleanly(case, r, out, ref, culprit):
+def check_failed_cleanly(case, r, out, ref, *culprits):
     print(f"--- {case}: exit {r.returncode}; {r.text.strip().splitlines()[-1] if r.text.strip() else '(no output)'}")
     check(r.returncode == 1, f"{case}: a run that cannot write its files exits with 1 (got {r.returncode})")
-    check(culprit in r.text, f"{case}: the message names {culprit}")
+    check(any(c in r.text for c in culprits), f"{case}: the message names {' or '.join(culprits)}")
     problems = faultlib.folder_problems(out, ref)
     check(not problems, f"{case}: no file is empty or cut: {problems}")
     check(not faultlib.temporaries(out), f"{case}: no temporary left: {faultlib.temporaries(out)}")
@@ -131,7 +131,8 @@ def case_history(a):
                  f"history: every other file is below the limit {limit} and history.csv ({hist}) above"):
         return
     r = run(a.exe, out, options, limit=limit)
-    check_failed_cleanly("history", r, out, ref, "history.csv")
+    # The rows' journal grows with the history: whichever passes the limit first is named.
+    check_failed_cleanly("history", r, out, ref, "history.csv", "rows.journal")
     check((out / "checkpoint.ckpt").exists(), "history: the checkpoint written before the failure is kept")
     check_recovers("history", a.exe, out, ref, options)
 
@@ -196,7 +197,7 @@ def case_tmpfs(a):
         return
     check(size(ref / "history.csv") > 128 * 1024 > size(ref / "checkpoint.ckpt") + 2 * 4096,
           "tmpfs: 128 KiB holds scene.toml and the checkpoint but not history.csv")
-    check_failed_cleanly("tmpfs", r, out, ref, "history.csv")
+    check_failed_cleanly("tmpfs", r, out, ref, "history.csv", "rows.journal")
     check((out / "checkpoint.ckpt").exists(), "tmpfs: the checkpoint written before the disk filled is kept")
     check_recovers("tmpfs", a.exe, out, ref, options)
 

@@ -20,7 +20,8 @@ STAGE_TIMING_KEYS = ["wall"]         # in every element of "stages"
 
 # Files of an output folder whose content is checked; anything else except a temporary (below)
 # or the lock is unexpected.
-RUN_FILES = ["scene.toml", "checkpoint.ckpt", "history.csv", "summary.json"]
+RUN_FILES = ["scene.toml", "checkpoint.ckpt", "rows.journal", "history.csv", "summary.json"]
+JOURNAL_MAGIC = b"powdem record journal"  # io/record_journal.hpp
 LOCK_FILE = ".powdem.lock"
 
 failures = []
@@ -100,7 +101,10 @@ def folder_problems(out, reference):
     absent (not written yet) but never empty or cut: scene.toml has every key the reference's
     has; checkpoint.ckpt is a whole checkpoint; history.csv is the reference's first lines (the
     run is deterministic, so whatever part of the history is written is the reference's); a
-    summary.json is complete JSON, and since it is written last, history.csv is then complete."""
+    summary.json is complete JSON, and since it is written last, history.csv is then complete.
+    rows.journal is the one file appended to: it may end anywhere, even inside a record (a
+    resume cuts it to its checkpoint's mark), but it starts with its header's magic and holds
+    at least the records of the reference's journal it has (the run is deterministic)."""
     out, reference = Path(out), Path(reference)
     problems = []
     names = sorted(os.listdir(out)) if out.is_dir() else []
@@ -114,6 +118,11 @@ def folder_problems(out, reference):
         missing = scene_keys((reference / "scene.toml").read_text()) - scene_keys(text)
         if not text.endswith("\n") or missing:
             problems.append(f"scene.toml is cut ({len(text)} bytes; keys missing: {sorted(missing)[:5]})")
+    if "rows.journal" in names:
+        j = (out / "rows.journal").read_bytes()
+        ref_journal = (reference / "rows.journal").read_bytes() if (reference / "rows.journal").exists() else b""
+        if not j.startswith(JOURNAL_MAGIC[: len(j)]) or (len(j) > len(JOURNAL_MAGIC) and not ref_journal.startswith(j)):
+            problems.append(f"rows.journal is not a prefix of the reference's ({len(j)} bytes)")
     if "checkpoint.ckpt" in names:
         why = checkpoint_problem((out / "checkpoint.ckpt").read_bytes())
         if why:
