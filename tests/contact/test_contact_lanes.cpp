@@ -2,9 +2,10 @@
 // lane_kernel<CoulombFriction> give, lane by lane, what evaluate() gives contact by contact,
 // over sequences of steps that visit every branch (apart, touching, sticking, sliding, tensile
 // load under both TensileSliding rules, a turning normal, a = 0, out of contact resets); and
-// ContactModel::evaluate_lanes with a normal law that has no lane kernel (the elastic-plastic
-// adhesive law) evaluates it lane by lane and matches the per-contact model through loading,
-// adhesive unloading and detachment. Lanes beyond `size` are neither read nor written. And a law
+// lane_kernel<ElasticPlasticAdhesive> gives evaluate() to the bit over random loading, unloading,
+// snaps and re-touch; ContactModel::evaluate_lanes with the adhesive law, through its kernel or
+// (the displacement-consistent variant, which has none) lane by lane, matches the per-contact
+// model through loading, adhesive unloading and detachment. Lanes beyond `size` are neither read nor written. And a law
 // of the user's, outside the library, gets its own kernel by specialising lane_kernel in this
 // file; ContactModel uses it and gives its evaluate() to the bit.
 
@@ -213,11 +214,15 @@ TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension an
     }
 }
 
-TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as evaluate() does", "[contact][lanes]") {
-    using Model = ContactModel<ElasticPlasticAdhesive<double>, CoulombFriction<double>>;
+// The paper's law through its kernel; the displacement-consistent variant, which has none, lane by
+// lane inside evaluate_lanes.
+TEMPLATE_TEST_CASE("ContactModel::evaluate_lanes with the adhesive law, with and without its kernel, is evaluate()",
+                   "[contact][lanes]", (ElasticPlasticAdhesive<double>),
+                   (ElasticPlasticAdhesive<double, AdhesionModel::displacement_consistent>)) {
+    using Model = ContactModel<TestType, CoulombFriction<double>>;
     STATIC_REQUIRE(Model::has_lane_kernel);
-    STATIC_REQUIRE_FALSE(LaneKernel<ElasticPlasticAdhesive<double>>);
-    const Model model(ElasticPlasticAdhesive<double>{}, CoulombFriction<double>{0.3});
+    STATIC_REQUIRE(LaneKernel<TestType> == (TestType::adhesion_model == AdhesionModel::paper));
+    const Model model(TestType{}, CoulombFriction<double>{0.3});
     std::mt19937_64 rng(9);
     const int size = width;
     std::vector<PairProperties<double>> pairs;
@@ -226,7 +231,7 @@ TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as e
         pairs.push_back(pair_of(rng));
         peak.push_back(pairs[k].effective_radius * (0.01 + 0.05 * k / size));
     }
-    std::vector<Model::history_type> lane_histories(size), scalar_histories(size);
+    std::vector<typename Model::history_type> lane_histories(size), scalar_histories(size);
     std::vector<Vector3<double>> normals(size);
     for (int k = 0; k < size; ++k) normals[k] = unit(rng);
     std::size_t plastic = 0, unloading = 0, detached = 0;
@@ -247,7 +252,7 @@ TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as e
             c.effective_radius[k] = pairs[k].effective_radius;
             c.effective_modulus[k] = pairs[k].effective_modulus;
         }
-        model.evaluate_lanes(c, [&](int k) -> Model::history_type& { return lane_histories[k]; },
+        model.evaluate_lanes(c, [&](int k) -> typename Model::history_type& { return lane_histories[k]; },
                              [&](int k) { return pairs[k]; });
         for (int k = 0; k < size; ++k) {
             ContactKinematics<double> kin{overlap[k], normals[k], increment[k]};
@@ -271,6 +276,106 @@ TEST_CASE("A model whose normal law has no lanes evaluates it lane by lane, as e
     REQUIRE(unloading > 400);
     REQUIRE(detached > 50);
     CHECK(worst == 0.0);  // Coulomb's kernel and evaluate() share their arithmetic (see above)
+}
+
+TEMPLATE_TEST_CASE("ElasticPlasticAdhesive lanes give evaluate() to the bit: plastic loading, jittering unloading, "
+                   "snaps, re-touch, a hard pair and a NaN",
+                   "[contact][lanes]", (ElasticPlasticAdhesive<double>), (ElasticPlasticAdhesive<double, AdhesionModel::none>)) {
+    using Law = TestType;
+    STATIC_REQUIRE(LaneKernel<Law>);
+    const Law law;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    const int size = width - 3;  // the last three lanes are not contacts
+    std::vector<PairProperties<double>> pairs;
+    std::vector<double> peak;
+    for (int k = 0; k < size; ++k) {
+        pairs.push_back(pair_of(rng));
+        peak.push_back(pairs[k].effective_radius * (0.002 + 0.02 * uniform(rng)));
+    }
+    pairs[5].yield_stress = std::numeric_limits<double>::infinity();  // a hard pair: Hertz throughout
+    pairs[6].work_of_adhesion = 0.0;                                    // a soft pair without adhesion
+    std::vector<typename Law::history_type> lane(size), scalar(size);
+    std::array<std::size_t, 6> visits{};  // per NormalState
+    std::size_t nan_lanes = 0;
+    for (int step = 0; step < 400; ++step) {
+        Lanes c;
+        c.size = size;
+        for (int k = 0; k < size; ++k) {
+            const auto& h = scalar[k];
+            double overlap;
+            if (h.max_indentation == 0.0 || step < 10) {
+                overlap = peak[k] * step / 10.0 - (k % 17 == 0 ? 2e-6 : 0.0);  // loading (a few never touch)
+            } else {
+                // Anywhere from below the snap to a little past h0: mostly the unloading branch,
+                // with snaps, detached and re-formed contacts and plastic reloading among them.
+                const UnloadingBranch<double> b = law.unloading_branch(pairs[k], h);
+                const double span = h.max_indentation - b.detach_overlap;
+                const double u = uniform(rng);
+                overlap = u < 0.05   ? b.detach_overlap - 0.3 * span * uniform(rng)       // below the snap
+                          : u < 0.15 ? h.max_indentation + 0.02 * span * uniform(rng)  // plastic reloading
+                                     : b.detach_overlap + span * uniform(rng);         // on the branch
+            }
+            if (step == 200 && k == 9) overlap = std::numeric_limits<double>::quiet_NaN();
+            c.overlap[k] = overlap;
+            c.effective_radius[k] = pairs[k].effective_radius;
+            c.effective_modulus[k] = pairs[k].effective_modulus;
+        }
+        bool out_of_range = false;
+        lane_kernel<Law>::evaluate(
+            law, c,
+            [&](int k) -> typename Law::history_type& {
+                if (k >= size) out_of_range = true;
+                return lane[static_cast<std::size_t>(k < size ? k : 0)];
+            },
+            [&](int k) {
+                if (k >= size) out_of_range = true;
+                return pairs[static_cast<std::size_t>(k < size ? k : 0)];
+            });
+        REQUIRE_FALSE(out_of_range);
+        for (int k = 0; k < width; ++k) {
+            INFO("step " << step << ", lane " << k << ", h = " << c.overlap[k]);
+            if (k >= size) {  // not contacts: no force, not touching
+                REQUIRE(c.normal_force[k] == 0.0);
+                REQUIRE(c.touching[k] == 0.0);
+                continue;
+            }
+            auto& h = scalar[k];
+            double force = 0.0, radius = 0.0;
+            bool touching = false;
+            if (pair_needs_evaluation(c.overlap[k], law.interaction_range(pairs[k]), h)) {
+                const NormalResponse<double> r = law.evaluate(c.overlap[k], pairs[k], h);
+                force = r.force;
+                radius = r.contact_radius;
+                touching = in_contact(r.state);
+            }
+            INFO("state " << to_string(h.state));
+            if (std::isnan(force)) {
+                ++nan_lanes;
+                REQUIRE(std::isnan(c.normal_force[k]));
+            } else {
+                REQUIRE(c.normal_force[k] == force);
+                REQUIRE(c.contact_radius[k] == radius);
+            }
+            REQUIRE((c.touching[k] > 0) == touching);
+            REQUIRE(lane[k].state == h.state);
+            REQUIRE(lane[k].max_indentation == h.max_indentation);
+            REQUIRE(lane[k].adhesion_parameter == h.adhesion_parameter);
+            REQUIRE(lane[k].detach_radius_ratio == h.detach_radius_ratio);
+            REQUIRE(lane[k].touch_indentation == h.touch_indentation);
+            REQUIRE(lane[k].detachment_exact == h.detachment_exact);
+            ++visits[static_cast<std::size_t>(h.state)];
+        }
+    }
+    INFO("separated " << visits[0] << ", elastic " << visits[1] << ", plastic " << visits[2] << ", unloading " << visits[3]
+                      << ", detached " << visits[4] << ", reformed " << visits[5]);
+    // Every branch is visited, the fast ones most (the path is drawn so).
+    CHECK(visits[static_cast<std::size_t>(NormalState::unloading)] > 5000);
+    CHECK(visits[static_cast<std::size_t>(NormalState::plastic)] > 500);
+    CHECK(visits[static_cast<std::size_t>(NormalState::detached)] > 500);
+    CHECK(visits[static_cast<std::size_t>(NormalState::reformed)] > 100);
+    CHECK(visits[static_cast<std::size_t>(NormalState::elastic)] > 100);
+    CHECK(nan_lanes == 1);
 }
 
 TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", "[contact][lanes]") {
@@ -301,7 +406,7 @@ TEST_CASE("A user's law gets its own lane kernel by specialising lane_kernel; Co
         if (k % 5 == 0) p.yield_stress = std::numeric_limits<double>::infinity();  // hard-hard: no plastic set
         pairs.push_back(p);
     }
-    std::vector<Model::history_type> lane_histories(size), scalar_histories(size);
+    std::vector<typename Model::history_type> lane_histories(size), scalar_histories(size);
     std::vector<Vector3<double>> normals(size);
     for (int k = 0; k < size; ++k) normals[k] = unit(rng);
     std::size_t loading = 0, unloading = 0, open_with_set = 0, never = 0;

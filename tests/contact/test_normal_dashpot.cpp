@@ -143,7 +143,8 @@ TEST_CASE("NormalDashpot<Hertz>: Hertz plus alpha sqrt(m (4/3) E a) dh/dt, nothi
 
 TEST_CASE("NormalDashpot<Hertz>: the lane kernel gives evaluate() to the bit") {
     static_assert(LaneKernel<NormalDashpot<Hertz<double>>>);                       // Hertz has one
-    static_assert(!LaneKernel<NormalDashpot<ElasticPlasticAdhesive<double>>>);     // the state machine has none
+    static_assert(LaneKernel<NormalDashpot<ElasticPlasticAdhesive<double>>>);      // the adhesive law's kernel too
+    static_assert(!LaneKernel<NormalDashpot<ElasticPlasticAdhesive<double, AdhesionModel::displacement_consistent>>>);
     using Lanes = ContactLanes<double>;
     const NormalDashpot<Hertz<double>> dashpot(Hertz<double>{}, 0.3);
     std::mt19937_64 random(5);

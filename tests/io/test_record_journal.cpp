@@ -44,6 +44,17 @@ std::vector<Rec> recs(std::uint64_t first, std::uint64_t count) {
     return v;
 }
 
+// A new journal of `covered` records marked by a sync, then `after` more appended and closed
+// without a mark (a run killed between two checkpoints). Returns the mark.
+JournalMark journal_with(const fs::path& file, std::uint64_t covered, std::uint64_t after) {
+    RecordJournal<Rec> j;
+    j.create(file);
+    j.append(recs(0, covered));
+    const JournalMark mark = j.sync();
+    j.append(recs(covered, after));
+    return mark;
+}
+
 // The mark of these records, computed independently of the journal.
 JournalMark mark_of(const std::vector<Rec>& v) {
     return {v.size(), detail::fnv1a(std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(Rec)))};
@@ -184,14 +195,7 @@ TEST_CASE("RecordJournal: a torn record after the mark is cut away", "[io][journ
     test::TempFolder tmp;
     const fs::path file = tmp.path / "rows.journal";
     const std::uintmax_t header = header_bytes();
-    JournalMark mark;
-    {
-        RecordJournal<Rec> j;
-        j.create(file);
-        j.append(recs(0, 4));
-        mark = j.sync();
-        j.append(recs(4, 2));
-    }
+    const JournalMark mark = journal_with(file, 4, 2);
     // Killed inside a write: the last record is only 7 of its 16 bytes.
     fs::resize_file(file, header + 5 * sizeof(Rec) + 7);
     RecordJournal<Rec> j;
@@ -212,14 +216,7 @@ TEST_CASE("RecordJournal: a journal that does not match the checkpoint is refuse
     test::TempFolder tmp;
     const fs::path file = tmp.path / "rows.journal";
     const std::uintmax_t header = header_bytes();
-    JournalMark mark;
-    {
-        RecordJournal<Rec> j;
-        j.create(file);
-        j.append(recs(0, 10));
-        mark = j.sync();
-        j.append(recs(10, 2));
-    }
+    const JournalMark mark = journal_with(file, 10, 2);
     const std::string good = test::contents(file);
 
     SECTION("a flipped byte inside the covered records") {

@@ -1,6 +1,6 @@
 // A law that sees the motion (NormalDashpot) inside Simulation: the engine measures dh/dt and m_pq
-// per contact (in lanes for NormalDashpot<Hertz>, contact by contact for the elastic-plastic law
-// without a kernel), so a head-on collision of two free spheres in the periodic cell rebounds
+// per contact (in lanes for NormalDashpot<Hertz> and for the elastic-plastic law, whose kernel hands
+// its elastic branch to evaluate()), so a head-on collision of two free spheres in the periodic cell rebounds
 // with the set restitution, as the stand-alone collision driver does; the affine field of the
 // cell counts in dh/dt; for_each_contact reports the full force, dashpot included.
 
@@ -63,8 +63,8 @@ TEST_CASE("Simulation with Tsuji's dashpot: a head-on collision rebounds with th
         // 2000 steps per contact: the half-step velocity's first-order error, ~4e-5 (the collision driver's).
         CHECK(engine_restitution(Damped<Hertz<double>>(NormalDashpot<Hertz<double>>(Hertz<double>{}, e))) ==
               Approx(e).margin(2e-4));
-        // The elastic-plastic law has no lane kernel: evaluate_lanes runs it contact by contact with the
-        // motion; the soft elastic spheres never yield, so it is Hertz here.
+        // The elastic-plastic law's kernel leaves its never-plastic branch to evaluate(), and the
+        // dashpot's kernel adds the motion; the soft elastic spheres never yield, so it is Hertz here.
         using EPA = ElasticPlasticAdhesive<double>;
         CHECK(engine_restitution(Damped<EPA>(NormalDashpot<EPA>(EPA{}, e))) == Approx(e).margin(2e-4));
     }

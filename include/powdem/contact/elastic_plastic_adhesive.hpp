@@ -435,3 +435,6 @@ private:
 };
 
 }  // namespace powdem
+
+// The lane kernel, with the law it vectorises (lane_kernel.hpp: visible wherever the model is named).
+#include "powdem/contact/lanes/elastic_plastic_adhesive_lanes.hpp"
