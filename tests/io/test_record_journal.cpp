@@ -316,9 +316,16 @@ TEST_CASE("RecordJournal: a sync writes the records appended since the last one,
     for (std::size_t k = 0; k < growth.size(); ++k) {
         INFO("sync " << k);
         CHECK(growth[k] == per_sync * sizeof(Rec));
-        // The bytes the process handed to write(2) during append + sync: the new records only
-        // (where /proc/self/io exists).
-        if (written[k] >= 0) CHECK(written[k] == static_cast<long long>(per_sync * sizeof(Rec)));
+        // The bytes the process handed to write(2) during append + sync (where /proc/self/io
+        // exists): the new records, and nothing that grows with the journal. /proc/self/io counts
+        // every write of the process, and under ASan+UBSan 16 bytes more were counted during the
+        // first sync: 512 bytes of slack allow that, while a rewrite of the earlier records would
+        // add 1600 bytes per earlier sync.
+        const auto records = static_cast<long long>(per_sync * sizeof(Rec));
+        if (written[k] >= 0) {
+            CHECK(written[k] >= records);
+            CHECK(written[k] <= records + 512);
+        }
     }
     if (written.front() < 0) WARN("no /proc/self/io: bytes written checked through the file size only");
 }
