@@ -54,10 +54,7 @@ RUN_FIELDS = ("code", "N", "rep", "steps", "warmup", "us_per_particle_step", "Z"
 
 
 RunError = run_peers.RunError
-
-
-def say(msg=""):
-    print(msg, flush=True)
+say = run_peers.say
 
 
 def parse_args(argv):

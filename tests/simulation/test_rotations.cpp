@@ -24,17 +24,27 @@ using Model = ContactModel<Hertz<double>, CoulombFriction<double>>;
 template <bool Rotations>
 using Sim = Simulation<Model, NoDamping<double>, Rotations>;
 
+constexpr double pair_radius = 1e-4;  // of touching_pair's spheres
+constexpr double pair_overlap = 2e-7;
+
+// Two equal elastic spheres overlapping by pair_overlap along x in the middle of a large cell (no
+// periodic image in reach, no wrapping during a short run), at rest.
 template <bool Rotations>
-Sim<Rotations> grazing_pair() {
-    // Two equal elastic spheres slightly overlapping along x in the middle of a large cell (no
-    // periodic image in reach, no wrapping during the run), sliding past each other along y.
-    const double r = 1e-4;
+Sim<Rotations> touching_pair(const SimulationSettings<double>& settings = {}) {
+    const double r = pair_radius;
     const Material<double> glass{70e9, 0.25, std::numeric_limits<double>::infinity(), 2500, 0};
-    const std::array<Vector3<double>, 2> x{Vector3<double>(5e-4, 5e-4, 5e-4), Vector3<double>(5e-4 + 2 * r - 2e-7, 5e-4, 5e-4)};
+    const std::array<Vector3<double>, 2> x{Vector3<double>(5e-4, 5e-4, 5e-4),
+                                           Vector3<double>(5e-4 + 2 * r - pair_overlap, 5e-4, 5e-4)};
     const std::array<double, 2> radii{r, r};
     const std::array<std::uint32_t, 2> species{0, 0};
-    Sim<Rotations> sim(Model{Hertz<double>{}, CoulombFriction<double>{0.3}}, SpeciesTable<double>({glass}),
-                       PeriodicCell<double>::cube(1e-3), x, radii, species, NoDamping<double>{});
+    return Sim<Rotations>(Model{Hertz<double>{}, CoulombFriction<double>{0.3}}, SpeciesTable<double>({glass}),
+                          PeriodicCell<double>::cube(1e-3), x, radii, species, NoDamping<double>{}, settings);
+}
+
+// touching_pair, sliding past each other along y.
+template <bool Rotations>
+Sim<Rotations> grazing_pair() {
+    Sim<Rotations> sim = touching_pair<Rotations>();
     sim.set_velocity(0, Vector3<double>(0, 0.01, 0));
     sim.set_velocity(1, Vector3<double>(0, -0.01, 0));
     return sim;
@@ -118,17 +128,12 @@ TEST_CASE("spin_lever_arm: the spin enters the sliding velocity at r - h/2 by de
           "[simulation][rotations]") {
     // Two touching spheres at rest, the first spinning about z: in one step the friction spring
     // stretches by arm w dt along y (the contact normal is x), arm = r - h/2 or r.
-    const double r = 1e-4, h = 2e-7, w = 40.0, dt = 1e-9;
-    const Material<double> glass{70e9, 0.25, std::numeric_limits<double>::infinity(), 2500, 0};
-    const std::array<Vector3<double>, 2> x{Vector3<double>(5e-4, 5e-4, 5e-4), Vector3<double>(5e-4 + 2 * r - h, 5e-4, 5e-4)};
-    const std::array<double, 2> radii{r, r};
-    const std::array<std::uint32_t, 2> species{0, 0};
+    const double r = pair_radius, h = pair_overlap, w = 40.0, dt = 1e-9;
     auto elongation_after_one_step = [&](SpinLeverArm arm) {
         SimulationSettings<double> settings;
         settings.time_step = dt;
         settings.spin_lever_arm = arm;
-        Sim<true> sim(Model{Hertz<double>{}, CoulombFriction<double>{0.3}}, SpeciesTable<double>({glass}),
-                      PeriodicCell<double>::cube(1e-3), x, radii, species, NoDamping<double>{}, settings);
+        Sim<true> sim = touching_pair<true>(settings);
         const std::array<Vector3<double>, 2> spins{Vector3<double>(0, 0, w), Vector3<double>::Zero()};
         sim.set_angular_velocities(spins);
         sim.step();
