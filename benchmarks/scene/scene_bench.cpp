@@ -346,6 +346,8 @@ nlohmann::json run_scene(const Options& o) {
     j["mean_pressure_pa"] = sim->mean_pressure();
     j["pairs_listed_per_particle"] = static_cast<double>(sim->neighbours().num_pairs()) / n;
     j["neighbour_rebuilds"] = sim->neighbours().build_count() - builds_before;
+    j["thread_chunks"] = sim->pair_forces().chunks();  // the pair loop's split, and the particles it shares
+    j["shared_particles"] = sim->pair_forces().shared_particles();
     j["peak_rss_bytes"] = rss;
     j["peak_rss_bytes_per_particle"] = static_cast<double>(rss) / n;
     j["normal_states"] = normal_states(*sim);

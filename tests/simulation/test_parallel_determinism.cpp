@@ -34,9 +34,9 @@ const Packing<double>& packing() {
     return p;
 }
 
-// 2400 of them: over 8000 listed pairs, so the pair loop has at least four blocks of 2048
+// 2400 of them: over 8000 listed pairs, so the pair loop has at least four grains of 2048
 // entries and the particle loops four blocks of 512, enough that two threads really share the
-// work (loop_threads, core/parallel.hpp: at least two blocks per thread); the test checks it.
+// work (loop_threads, core/parallel.hpp: at least two per thread); the test checks it.
 const Packing<double>& threaded_packing() {
     static const Packing<double> p = powdem_sim_test::loose_packing(2400, 0.35, {0.8e-4, 1.2e-4}, 11);
     return p;
@@ -79,8 +79,11 @@ std::size_t count_state(const S& sim, NormalState state) {
 
 TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simulation][parallel]", Sim, RotatingSim) {
     if (!parallel_available) WARN("built without OpenMP: both runs are serial, the test only checks the blocked reductions");
-    TestType one = make<TestType>(1, false, threaded_packing());
-    TestType two = make<TestType>(2, false, threaded_packing());
+    // Re-numbered in cell order, most particles have all their entries in one thread's chunk and
+    // get their forces straight; in the packing's own order most are shared and gathered.
+    const bool reorder = GENERATE(false, true);
+    TestType one = make<TestType>(1, reorder, threaded_packing());
+    TestType two = make<TestType>(2, reorder, threaded_packing());
     REQUIRE(two.threads() == (parallel_available ? 2 : 1));
     run_scene(one);
     run_scene(two);
@@ -94,11 +97,18 @@ TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simu
     REQUIRE(one.contacts().count_active() > 300);
     // Both loops of the step ran on two threads (with OpenMP), not serially for want of work.
     using Pass = PairForcePass<Model, TestType::rotations>;
-    const std::size_t pair_blocks = block_count(two.neighbours().num_pairs(), Pass::pair_block);
     const std::size_t particle_blocks = block_count(two.particles().size(), Pass::particle_block);
-    INFO("pair blocks " << pair_blocks << ", particle blocks " << particle_blocks);
-    REQUIRE(loop_threads(two.threads(), pair_blocks) == two.threads());
+    INFO("pairs " << two.neighbours().num_pairs() << ", particle blocks " << particle_blocks);
+    REQUIRE(Pass::pair_loop_threads(two.threads(), two.neighbours().num_pairs()) == two.threads());
     REQUIRE(loop_threads(two.threads(), particle_blocks) == two.threads());
+    // Both ways of adding a force ran: straight onto particles, and through the gather.
+    const std::size_t shared = two.pair_forces().shared_particles();
+    INFO("reorder " << reorder << ", shared particles " << shared << " of " << two.particles().size());
+    if (parallel_available) {
+        REQUIRE(two.pair_forces().chunks() == 2);
+        REQUIRE(shared > 0);
+        REQUIRE(shared < two.particles().size());
+    }
 
     REQUIRE(two.step_count() == one.step_count());
     CHECK(same_bits(one.particles().position, two.particles().position));
@@ -174,4 +184,50 @@ TEST_CASE("A loop gets at most one thread per two blocks of work", "[simulation]
     REQUIRE(loop_threads(8, 9) == 4);
     REQUIRE(loop_threads(1, 1000) == 1);
     REQUIRE(loop_threads(0, 1000) == 1);  // an unresolved request never means "none"
+}
+
+TEST_CASE("Chunks of blocks cover the blocks in order, their sizes within one", "[simulation][parallel]") {
+    for (const std::size_t blocks : {0u, 1u, 5u, 9u, 550u}) {
+        for (const std::size_t chunks : {1u, 2u, 3u, 8u}) {
+            std::size_t next = 0, smallest = blocks, largest = 0;
+            for (std::size_t c = 0; c < chunks; ++c) {
+                const BlockRange r = chunk_blocks(blocks, chunks, c);
+                REQUIRE(r.first == next);  // contiguous, in order
+                next = r.last;
+                smallest = std::min(smallest, r.last - r.first);
+                largest = std::max(largest, r.last - r.first);
+            }
+            INFO(blocks << " blocks in " << chunks << " chunks");
+            CHECK(next == blocks);
+            CHECK(largest - smallest <= 1);
+        }
+    }
+}
+
+TEST_CASE("parallel_chunks runs every prologue before any chunk, and each chunk once", "[simulation][parallel]") {
+    for (const int chunks : {1, 2, 5}) {
+        std::vector<int> prepared(static_cast<std::size_t>(chunks), 0);  // per thread
+        std::vector<int> runs(static_cast<std::size_t>(chunks), 0);      // per chunk
+        std::vector<int> saw_all_prepared(static_cast<std::size_t>(chunks), 0);
+        int team_size = 0;
+        parallel_chunks(
+            chunks,
+            [&](int t, int team) {
+                prepared[static_cast<std::size_t>(t)] = 1;
+                if (t == 0) team_size = team;
+            },
+            [&](int c) {
+                ++runs[static_cast<std::size_t>(c)];
+                int ready = 0;
+                for (int t = 0; t < team_size; ++t) ready += prepared[static_cast<std::size_t>(t)];
+                saw_all_prepared[static_cast<std::size_t>(c)] = ready == team_size;
+            });
+        INFO(chunks << " chunks, a team of " << team_size);
+        CHECK(team_size >= 1);
+        CHECK(team_size <= chunks);
+        for (int c = 0; c < chunks; ++c) {
+            CHECK(runs[static_cast<std::size_t>(c)] == 1);
+            CHECK(saw_all_prepared[static_cast<std::size_t>(c)] == 1);
+        }
+    }
 }

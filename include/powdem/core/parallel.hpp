@@ -48,6 +48,43 @@ inline constexpr std::size_t min_blocks_per_thread = 2;
     return threads < 1 ? 1 : static_cast<int>(std::min(static_cast<std::size_t>(threads), useful));
 }
 
+// The blocks [first, last) of chunk c when `blocks` blocks are cut into `chunks` contiguous
+// chunks as evenly as possible (the first blocks % chunks chunks one block longer).
+struct BlockRange {
+    std::size_t first = 0;
+    std::size_t last = 0;
+};
+[[nodiscard]] constexpr BlockRange chunk_blocks(std::size_t blocks, std::size_t chunks, std::size_t c) noexcept {
+    const std::size_t q = blocks / chunks, r = blocks % chunks;
+    const std::size_t first = c * q + std::min(c, r);
+    return {first, first + q + (c < r ? 1 : 0)};
+}
+
+// Runs prologue(t, team) on each thread t of a team of up to `chunks` threads, waits for the whole
+// team, then body(c) once for every chunk c in [0, chunks), each chunk on one thread (a smaller
+// team than asked for takes several chunks per thread). For loops whose chunks own data that the
+// caller assigned to them beforehand (pair_force_pass.hpp): which thread runs a chunk does not
+// matter, only that one thread runs all of it. Serially (chunks <= 1, or no OpenMP): prologue(0, 1)
+// then the chunks in order. Neither callable may throw (see parallel_blocks).
+template <class Prologue, class Body>
+void parallel_chunks(int chunks, Prologue&& prologue, Body&& body) noexcept {
+#if defined(_OPENMP)
+    if (chunks > 1) {
+#pragma omp parallel num_threads(chunks)
+        {
+            const int team = omp_get_num_threads();
+            const int t = omp_get_thread_num();
+            prologue(t, team);
+#pragma omp barrier
+            for (int c = t; c < chunks; c += team) body(c);
+        }
+        return;
+    }
+#endif
+    prologue(0, 1);
+    for (int c = 0; c < chunks; ++c) body(c);
+}
+
 // Calls body(block, begin, end) for every block of [0, n), blocks statically shared among up to
 // `threads` threads (loop_threads; 1: serially, no OpenMP region). body must not throw: an
 // exception cannot leave an OpenMP region, so hot loops record a status instead (docs/style.md).

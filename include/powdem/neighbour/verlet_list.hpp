@@ -211,7 +211,9 @@ public:
         const Matrix3<T>& h_inv = cell.inverse_matrix();
         // The two largest squared displacements, then two square roots: the same u1, u2 as
         // comparing |u| (sqrt is monotone and correctly rounded), without a root per particle.
-        constexpr std::size_t block = 4096;
+        // Blocks of 1024: at N = 4000 two threads share the pass (4096 ran it serially there, 3.5 %
+        // of a 2-thread step); the result does not depend on the blocks.
+        constexpr std::size_t block = 1024;
         top_two_.assign(block_count(positions.size(), block), TopTwo{});
         parallel_blocks(positions.size(), block, threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
             TopTwo t;

@@ -3,9 +3,12 @@
 /// The force evaluation of a step: every listed pair through the lane stages (pair_force_stages.hpp)
 /// in fixed blocks of entries (in parallel with threads > 1), the block sums reduced in block order,
 /// then each particle's force from its pairs and, fused into the same pass, the second half kick.
-/// One thread adds each pair force straight to its two particles (the direct scatter); several
-/// write a per-entry buffer from which each particle gathers its force in the order the serial loop
-/// added it. Nothing depends on the thread count: the same bits for any `threads`.
+/// One thread adds each pair force straight to its two particles (the direct scatter). Several
+/// threads each take a contiguous chunk of the blocks: a particle whose entries all lie in one
+/// chunk gets its forces added straight, by that chunk's thread, in entry order; only a particle
+/// with entries in two chunks (a shared particle, near a chunk's edge) gathers its force from a
+/// per-entry buffer, in the order the serial loop added it. Nothing depends on the thread count:
+/// the same bits for any `threads`.
 
 #include <algorithm>
 #include <array>
@@ -56,18 +59,29 @@ public:
     using T = typename Model::scalar_type;            ///< the model's scalar
     using history_type = typename Model::history_type;  ///< the model's per-contact memory
 
-    /// Entries per block of the pair loop and particles per block of the particle loops: large
-    /// enough that a block amortises its partial sums, small enough to share 32000 particles well.
-    static constexpr std::size_t pair_block = 2048;
-    static constexpr std::size_t particle_block = 512;  ///< see pair_block
+    /// Entries per block of the pair loop: the unit of its partial sums (reduced in block order)
+    /// and of its split among threads, small so that two threads get equal shares (at N = 4000,
+    /// blocks of 2048 entries split 5 : 4).
+    static constexpr std::size_t pair_block = 256;
+    /// The pair loop uses a thread per two of these (loop_threads): below, starting threads costs
+    /// more than they save.
+    static constexpr std::size_t pair_grain = 2048;
+    /// Particles per block of the particle loops: large enough that a block amortises its partial
+    /// sums, small enough to share 32000 particles well.
+    static constexpr std::size_t particle_block = 512;
 
-    /// One thread adds each pair force (and torque) straight to its particles; several write
-    /// per-entry forces and torques and gather them. Both add in the same order. The direct form
-    /// saves the buffers' writes and scattered reads (1.2-1.6x at N = 32000), and needs neither the
-    /// buffers nor the layout's incidence lists. "One thread" is what the pair loop really uses
+    /// One thread adds each pair force (and torque) straight to its particles; with several, the
+    /// shared particles gather theirs from per-entry buffers. Both add in the same order. The direct
+    /// form saves the buffers' writes and scattered reads (1.2-1.6x at N = 32000), and needs neither
+    /// the buffers nor the layout's incidence lists. "One thread" is what the pair loop really uses
     /// (loop_threads, core/parallel.hpp): a small list runs serially whatever `threads` allows.
     [[nodiscard]] static constexpr bool direct_scatter(int threads, std::size_t pairs) noexcept {
-        return loop_threads(threads, block_count(pairs, pair_block)) == 1;
+        return pair_loop_threads(threads, pairs) == 1;
+    }
+
+    /// The threads the pair loop uses for `pairs` entries when `threads` are allowed.
+    [[nodiscard]] static constexpr int pair_loop_threads(int threads, std::size_t pairs) noexcept {
+        return loop_threads(threads, block_count(pairs, pair_grain));
     }
 
     /// Rebuilds the per-entry layout and buffers after a neighbour build. Returns
@@ -84,6 +98,12 @@ public:
                 pair_torque_second_.resize(pairs);
             }
         }
+        if (gathered) {
+            assign_chunks(list, pair_loop_threads(threads, pairs));
+        } else {
+            chunks_ = 1;
+            shared_count_ = 0;
+        }
         pair_blocks_.resize(std::max<std::size_t>(1, block_count(pairs, pair_block)));
         particle_energy_.resize(std::max<std::size_t>(1, block_count(particles.size(), particle_block)));
         return bad;
@@ -92,21 +112,40 @@ public:
     /// The per-entry layout of the last rebuild (first particles, images, incidence).
     [[nodiscard]] const PairLayout<T>& layout() const noexcept { return layout_; }
 
-    /// Evaluates every listed pair: forces into particles.force (direct) or the per-entry buffer,
-    /// torques into theirs. Returns the Love-Weber sum, the contact count and the worst overlap
+    /// Threads > 1: the chunks the pair loop is cut into (one per thread it uses) and how many
+    /// particles have entries in more than one of them (their forces go through the buffer);
+    /// 1 and 0 after a rebuild for one thread.
+    [[nodiscard]] int chunks() const noexcept { return chunks_; }
+    [[nodiscard]] std::size_t shared_particles() const noexcept { return shared_count_; }  ///< see chunks()
+
+    /// Evaluates every listed pair: forces and torques into particles.force and .torque, those of
+    /// shared particles into the per-entry buffers. Returns the Love-Weber sum, the contact count and the worst overlap
     /// ratio above max_overlap_ratio, reduced in block order. gather_and_kick() completes it.
     PairBlockSums<T> evaluate(const PairForceInputs<Model>& in, T max_overlap_ratio, int threads) {
         const std::size_t pairs = in.list.num_pairs();
-        const bool direct = direct_scatter(threads, pairs);
-        if (direct) {
-            std::fill(in.particles.force.begin(), in.particles.force.end(), Vector3<T>::Zero());
-            if constexpr (Rotations) std::fill(in.particles.torque.begin(), in.particles.torque.end(), Vector3<T>::Zero());
-        }
-        parallel_blocks(pairs, pair_block, direct ? 1 : threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
-            pair_blocks_[b] = block_forces(in, begin, end, direct, max_overlap_ratio);
-        });
+        const std::size_t blocks = block_count(pairs, pair_block);
+        // The chunks rebuild() assigned for these threads; other threads than the rebuild's run
+        // serially (the same bits either way).
+        const int chunks = pair_loop_threads(threads, pairs) == chunks_ ? chunks_ : 1;
+        gathered_ = chunks > 1;
+        const std::uint8_t* shared = gathered_ ? shared_.data() : nullptr;
+        Vector3<T>* force = in.particles.force.data();
+        Vector3<T>* torque = in.particles.torque.data();
+        const std::size_t n = in.particles.size();
+        parallel_chunks(
+            chunks,
+            [&](int t, int team) {  // zero every force (and torque) before any chunk adds to one
+                const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
+                const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
+                std::fill(force + begin, force + end, Vector3<T>::Zero());
+                if constexpr (Rotations) std::fill(torque + begin, torque + end, Vector3<T>::Zero());
+            },
+            [&](int c) {
+                const BlockRange range = chunk_blocks(blocks, static_cast<std::size_t>(chunks), static_cast<std::size_t>(c));
+                chunk_forces(in, range, shared, max_overlap_ratio);
+            });
         PairBlockSums<T> total;
-        for (std::size_t b = 0; b < block_count(pairs, pair_block); ++b) {
+        for (std::size_t b = 0; b < blocks; ++b) {
             const PairBlockSums<T>& block = pair_blocks_[b];
             total.stress.add(block.stress);
             total.touching += block.touching;
@@ -119,14 +158,15 @@ public:
         return total;
     }
 
-    /// Each particle's force (and torque) from the entries it takes part in: as second particle
-    /// (incidence, ascending) then as first (its row), the order of a serial loop over entries;
-    /// with the direct scatter the forces are in place already. With kick_dt > 0 the same pass
+    /// Each shared particle's force (and torque) from the entries it takes part in: as second
+    /// particle (incidence, ascending) then as first (its row), the order of a serial loop over
+    /// entries; the others' forces are in place already. With kick_dt > 0 the same pass
     /// does the second half kick (damped_half_kick, integrate/velocity_verlet.hpp) and returns the
     /// kinetic energy (1/2) sum m v^2 (+ I w^2); kick_dt = 0: no kick, 0.
     template <Damping<T> D>
     T gather_and_kick(const VerletList<T>& list, Particles<T>& particles, T kick_dt, const D& damping, int threads) noexcept {
-        const bool gather = !direct_scatter(threads, list.num_pairs());
+        const bool gathered = gathered_;  // the last evaluate() ran in chunks
+        const std::uint8_t* shared = shared_.data();
         const T half = kick_dt / T(2);
         const std::size_t* rows = list.offsets().data();
         const std::size_t* inc_offsets = layout_.incidence_offsets().data();
@@ -139,6 +179,7 @@ public:
         parallel_blocks(n, particle_block, threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
             T energy = T(0);
             for (std::size_t i = begin; i < end; ++i) {
+                const bool gather = gathered && shared[i] != 0;
                 if (gather) {
                     Vector3<T> sum = Vector3<T>::Zero();
                     for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) sum -= pf[inc[q]];
@@ -177,15 +218,16 @@ private:
     using SpinStage = std::conditional_t<Rotations, SpinLanes<T>, NoSpinLanes>;  // radii, spins, torques
     static constexpr int lane_width = Stage::width;
 
-    // Entries [begin, end): their forces (direct: onto particles.force, serial only; else into
-    // pair_force_), torques, stress sum, contact count and worst overlap.
-    PairBlockSums<T> block_forces(const PairForceInputs<Model>& in, std::size_t begin, std::size_t end, bool direct,
-                                  T max_overlap_ratio) {
+    // The entries of blocks [range.first, range.last): their forces and torques, and per block into
+    // pair_blocks_ the stress sum, contact count and worst overlap. shared == nullptr (serial):
+    // every force onto particles.force. Else each force onto those of its particles that are not
+    // shared, and into pair_force_ if either is.
+    void chunk_forces(const PairForceInputs<Model>& in, BlockRange range, const std::uint8_t* shared, T max_overlap_ratio) {
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
         const bool uniform = in.uniform.uniform();
         const auto shifts = PairLayout<T>::lattice_shifts(in.cell);
-        PairBlockSums<T> block;
+        const std::size_t pairs = in.list.num_pairs();
         Stage s;
         SpinStage spin;
         if (uniform) {
@@ -196,45 +238,59 @@ private:
                 s.law.tangential_stiffness_ratio.fill(in.uniform.pair().tangential_stiffness_ratio);
             }
         }
-        for (std::size_t start = begin; start < end; start += lane_width) {
-            const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
-            s.law.size = n;
-            gather_lanes(in, s, spin, shifts, start, n);
-            lane_normals(s);
-            if constexpr (Rotations && Model::has_tangential) lane_add_spin(s, spin, in.spin_arm_overlap_share);
-            if constexpr (Model::has_tangential) lane_increments(s, in.time_step);
-            if constexpr (model_sees_motion<Model>) lane_overlap_rates(s, in.time_step);
-            evaluate_law(in, s, start, n);
-            lane_forces(s);
-            if (direct) {
-                // Serial: each force straight onto its two particles, entries in order. Entries where a
-                // particle is second lie in earlier rows than its own (second > first), so this adds
-                // in the order gather_and_kick does: the same bits, without the per-entry buffer.
+        for (std::size_t b = range.first; b < range.last; ++b) {
+            const std::size_t begin = b * pair_block, end = std::min(pairs, begin + pair_block);
+            // Most blocks touch no shared particle: they scatter as the serial loop does.
+            const std::uint8_t* shared_here = shared != nullptr && block_shared_[b] != 0 ? shared : nullptr;
+            PairBlockSums<T> block;
+            for (std::size_t start = begin; start < end; start += lane_width) {
+                const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
+                s.law.size = n;
+                gather_lanes(in, s, spin, shifts, start, n);
+                lane_normals(s);
+                if constexpr (Rotations && Model::has_tangential) lane_add_spin(s, spin, in.spin_arm_overlap_share);
+                if constexpr (Model::has_tangential) lane_increments(s, in.time_step);
+                if constexpr (model_sees_motion<Model>) lane_overlap_rates(s, in.time_step);
+                evaluate_law(in, s, start, n);
+                lane_forces(s);
+                // Each force straight onto its two particles, entries in order. Entries where a particle
+                // is second lie in earlier rows than its own (second > first), so this adds in the order
+                // gather_and_kick does: the same bits, without the per-entry buffer. With chunks, a
+                // particle not shared has all its entries in this chunk, which one thread runs in order.
                 Vector3<T>* force = in.particles.force.data();
-                for (int k = 0; k < n; ++k) {
-                    const std::size_t p = start + static_cast<std::size_t>(k);
-                    const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
-                    force[first[p]] += f;
-                    force[second[p]] -= f;
+                if (shared_here == nullptr) {
+                    for (int k = 0; k < n; ++k) {
+                        const std::size_t p = start + static_cast<std::size_t>(k);
+                        const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
+                        force[first[p]] += f;
+                        force[second[p]] -= f;
+                    }
+                } else {
+                    Vector3<T>* out = pair_force_.data();
+                    for (int k = 0; k < n; ++k) {
+                        const std::size_t p = start + static_cast<std::size_t>(k);
+                        const std::size_t i = first[p], j = second[p];
+                        const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
+                        if (shared_here[i] == 0) force[i] += f;
+                        if (shared_here[j] == 0) force[j] -= f;
+                        if ((shared_here[i] | shared_here[j]) != 0) out[p] = f;
+                    }
                 }
-            } else {
-                Vector3<T>* out = pair_force_.data();
-                for (int k = 0; k < n; ++k) out[start + static_cast<std::size_t>(k)] = Vector3<T>(s.fx[k], s.fy[k], s.fz[k]);
+                if constexpr (Rotations) store_torques(in, s, spin, start, n, shared_here);
+                // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
+                block.stress.add_sum(lane_virial(s));
+                block.touching += lane_count(s);
+                const T largest = lane_max<T>(s.ratio);
+                if (largest > max_overlap_ratio && largest > block.worst_ratio) {
+                    const int worst = static_cast<int>(std::find(s.ratio.begin(), s.ratio.end(), largest) - s.ratio.begin());
+                    const std::size_t p = start + static_cast<std::size_t>(worst);
+                    block.worst_ratio = largest;
+                    block.bad_i = first[p];
+                    block.bad_j = second[p];
+                }
             }
-            if constexpr (Rotations) store_torques(in, s, spin, start, n, direct);
-            // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
-            block.stress.add_sum(lane_virial(s));
-            block.touching += lane_count(s);
-            const T largest = lane_max<T>(s.ratio);
-            if (largest > max_overlap_ratio && largest > block.worst_ratio) {
-                const int worst = static_cast<int>(std::find(s.ratio.begin(), s.ratio.end(), largest) - s.ratio.begin());
-                const std::size_t p = start + static_cast<std::size_t>(worst);
-                block.worst_ratio = largest;
-                block.bad_i = first[p];
-                block.bad_j = second[p];
-            }
+            pair_blocks_[b] = block;
         }
-        return block;
     }
 
     // Stage 1, per entry: branch vector through the image fixed at the build, and the relative
@@ -351,10 +407,10 @@ private:
     }
 
     // Rotations: the torques of the tangential force (stage 4b, lane_torques), added straight to
-    // the particles (direct, serial; in the gather's order, as the forces) or stored per entry for
-    // gather_and_kick. Without a tangential law there are none.
+    // the particles (in the gather's order, as the forces) or, for a shared particle, stored per
+    // entry for gather_and_kick. Without a tangential law there are none.
     void store_torques(const PairForceInputs<Model>& in, const Stage& s, SpinStage& spin, std::size_t start, int n,
-                       bool direct) noexcept {
+                       const std::uint8_t* shared) noexcept {
         if constexpr (Model::has_tangential) lane_torques(s, spin);
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
@@ -366,17 +422,61 @@ private:
                 on_first = Vector3<T>(spin.tx_first[k], spin.ty_first[k], spin.tz_first[k]);
                 on_second = Vector3<T>(spin.tx_second[k], spin.ty_second[k], spin.tz_second[k]);
             }
-            if (direct) {
-                torque[first[p]] += on_first;
-                torque[second[p]] += on_second;
+            const std::size_t i = first[p], j = second[p];
+            if (shared == nullptr || shared[i] == 0) {
+                torque[i] += on_first;
             } else {
                 pair_torque_first_[p] = on_first;
+            }
+            if (shared == nullptr || shared[j] == 0) {
+                torque[j] += on_second;
+            } else {
                 pair_torque_second_[p] = on_second;
             }
         }
     }
 
+    // Cuts the blocks into `chunks` contiguous chunks (chunk_blocks, one per thread) and marks
+    // shared every particle whose entries (its incidence, ascending, then its row) start and end
+    // in different chunks, or that has none (its gather writes 0); and every block with an entry of
+    // a shared particle.
+    void assign_chunks(const VerletList<T>& list, int chunks) {
+        const std::size_t pairs = list.num_pairs();
+        const std::size_t blocks = block_count(pairs, pair_block);
+        std::vector<std::size_t> ends(static_cast<std::size_t>(chunks));  // past-the-end entry of each chunk
+        for (std::size_t c = 0; c < ends.size(); ++c) ends[c] = std::min(pairs, chunk_blocks(blocks, ends.size(), c).last * pair_block);
+        const auto chunk_of = [&](std::size_t p) {
+            return static_cast<std::size_t>(std::upper_bound(ends.begin(), ends.end(), p) - ends.begin());
+        };
+        const std::size_t* rows = list.offsets().data();
+        const std::size_t* inc_offsets = layout_.incidence_offsets().data();
+        const std::uint32_t* inc = layout_.incidence().data();
+        const std::size_t n = list.num_particles();
+        shared_.assign(n, 1);
+        shared_count_ = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const bool as_second = inc_offsets[i + 1] > inc_offsets[i];
+            const bool as_first = rows[i + 1] > rows[i];
+            if (as_second || as_first) {
+                const std::size_t lo = as_second ? inc[inc_offsets[i]] : rows[i];
+                const std::size_t hi = as_first ? rows[i + 1] - 1 : inc[inc_offsets[i + 1] - 1];
+                shared_[i] = chunk_of(lo) == chunk_of(hi) ? 0 : 1;
+            }
+            shared_count_ += shared_[i];
+        }
+        const std::uint32_t* first = layout_.first().data();
+        const std::uint32_t* second = list.neighbours().data();
+        block_shared_.assign(blocks, 0);
+        for (std::size_t p = 0; p < pairs; ++p) block_shared_[p / pair_block] |= shared_[first[p]] | shared_[second[p]];
+        chunks_ = chunks;
+    }
+
     PairLayout<T> layout_;
+    std::vector<std::uint8_t> shared_;           // per particle, chunks_ > 1: 1 if its force is gathered
+    std::vector<std::uint8_t> block_shared_;     // per pair block, chunks_ > 1: 1 if an entry has a shared particle
+    int chunks_ = 1;
+    bool gathered_ = false;                      // the last evaluate() left shared particles to gather
+    std::size_t shared_count_ = 0;
     std::vector<Vector3<T>> pair_force_;         // per entry: force on the first particle
     std::vector<Vector3<T>> pair_torque_first_;  // per entry, rotations only: torques on each particle
     std::vector<Vector3<T>> pair_torque_second_;

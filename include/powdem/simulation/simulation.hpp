@@ -108,6 +108,8 @@ public:
     [[nodiscard]] const SimulationSettings<T>& settings() const noexcept { return settings_; }  ///< The validated settings.
     [[nodiscard]] const VerletList<T>& neighbours() const noexcept { return list_; }  ///< The neighbour list.
     [[nodiscard]] const ContactStore<history_type>& contacts() const noexcept { return store_; }  ///< One history per listed pair.
+    /// The force loop's layout and its split among threads (which particles gather their forces).
+    [[nodiscard]] const PairForcePass<Model, Rotations>& pair_forces() const noexcept { return forces_; }
     [[nodiscard]] std::uint64_t step_count() const noexcept { return step_; }  ///< Steps taken.
     [[nodiscard]] T time() const noexcept { return time_; }  ///< Simulated time (s).
     [[nodiscard]] T time_step() const noexcept { return time_step_; }  ///< The step the next step() takes (s).
