@@ -58,28 +58,31 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         adhesion_work.fill(T(0));
 
         // 1. Per contact: the branch from the history; the pair's yield stress and w. (The pair is
-        // not kept: evaluate() takes few lanes, and calls pair(k) again for them.)
+        // not kept: evaluate() takes few lanes, and calls pair(k) again for them.) Without
+        // branches: loading and unloading alternate from step to step in a compact, and the
+        // mispredicted branches of this pass were a third of the kernel's time. Each lane is
+        // appended to every list, and the list it belongs to keeps it.
         for (int k = 0; k < c.size; ++k) {
             auto& hist = history(k);
             const PairProperties<T> p = pair(k);
             const T h = c.overlap[k];
-            if (!pair_needs_evaluation(h, law.interaction_range(p), hist)) continue;
-            const bool on_branch = hist.state == NormalState::plastic || hist.state == NormalState::unloading;
-            if (h != h) {
-                by_contact[n_by_contact++] = k;  // NaN: evaluate() lets it poison the force
-            } else if (on_branch && h >= hist.max_indentation) {
-                loading[n_loading++] = k;
-            } else if (hist.state == NormalState::unloading) {
-                unloading[n_unloading++] = k;
-            } else {
-                by_contact[n_by_contact++] = k;
-            }
-            h0[k] = hist.max_indentation;
-            detach[k] = hist.detach_radius_ratio;
-            radius[k] = p.effective_radius;
-            modulus[k] = p.effective_modulus;
-            yield[k] = p.yield_stress;
-            adhesion_work[k] = p.work_of_adhesion;
+            const bool evaluated = pair_needs_evaluation(h, law.interaction_range(p), hist);
+            const bool on_branch = (hist.state == NormalState::plastic) | (hist.state == NormalState::unloading);
+            const bool nan = h != h;  // evaluate() lets it poison the force
+            const bool is_loading = evaluated & !nan & on_branch & (h >= hist.max_indentation);
+            const bool is_unloading = evaluated & !nan & !is_loading & (hist.state == NormalState::unloading);
+            loading[n_loading] = k;
+            n_loading += is_loading;
+            unloading[n_unloading] = k;
+            n_unloading += is_unloading;
+            by_contact[n_by_contact] = k;
+            n_by_contact += evaluated & !is_loading & !is_unloading;
+            h0[k] = evaluated ? hist.max_indentation : T(0);
+            detach[k] = evaluated ? hist.detach_radius_ratio : T(0);
+            radius[k] = evaluated ? p.effective_radius : T(1);
+            modulus[k] = evaluated ? p.effective_modulus : T(1);
+            yield[k] = evaluated ? p.yield_stress : T(0);
+            adhesion_work[k] = evaluated ? p.work_of_adhesion : T(0);
         }
 
         // 2. All lanes: the loading radius, a0 of the branch, x and s of Eq. 9-10.
