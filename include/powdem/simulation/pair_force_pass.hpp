@@ -119,8 +119,9 @@ public:
     [[nodiscard]] std::size_t shared_particles() const noexcept { return shared_count_; }  ///< see chunks()
 
     /// Evaluates every listed pair: forces and torques into particles.force and .torque, those of
-    /// shared particles into the per-entry buffers. Returns the Love-Weber sum, the contact count and the worst overlap
-    /// ratio above max_overlap_ratio, reduced in block order. gather_and_kick() completes it.
+    /// shared particles into the per-entry buffers. Returns the Love-Weber sum, the contact count
+    /// and the worst overlap ratio above max_overlap_ratio, reduced in block order.
+    /// gather_and_kick() completes it.
     PairBlockSums<T> evaluate(const PairForceInputs<Model>& in, T max_overlap_ratio, int threads) {
         const std::size_t pairs = in.list.num_pairs();
         const std::size_t blocks = block_count(pairs, pair_block);
@@ -444,7 +445,9 @@ private:
         const std::size_t pairs = list.num_pairs();
         const std::size_t blocks = block_count(pairs, pair_block);
         std::vector<std::size_t> ends(static_cast<std::size_t>(chunks));  // past-the-end entry of each chunk
-        for (std::size_t c = 0; c < ends.size(); ++c) ends[c] = std::min(pairs, chunk_blocks(blocks, ends.size(), c).last * pair_block);
+        for (std::size_t c = 0; c < ends.size(); ++c) {
+            ends[c] = std::min(pairs, chunk_blocks(blocks, ends.size(), c).last * pair_block);
+        }
         const auto chunk_of = [&](std::size_t p) {
             return static_cast<std::size_t>(std::upper_bound(ends.begin(), ends.end(), p) - ends.begin());
         };
