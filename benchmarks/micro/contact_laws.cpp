@@ -407,8 +407,7 @@ struct LaneScene {
             lanes.increment_x[i] = k.tangential_increment[0];
             lanes.increment_y[i] = k.tangential_increment[1];
             lanes.increment_z[i] = k.tangential_increment[2];
-            lanes.effective_radius[i] = fig3_pair().effective_radius;
-            lanes.effective_modulus[i] = fig3_pair().effective_modulus;
+            lanes.set_pair(static_cast<int>(i), fig3_pair());
         }
     }
 };

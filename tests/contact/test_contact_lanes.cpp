@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -110,8 +111,7 @@ TEST_CASE("Hertz lanes give evaluate() of every lane to the bit", "[contact][lan
     std::vector<PairProperties<double>> pairs;
     for (int k = 0; k < width; ++k) {
         pairs.push_back(pair_of(rng));
-        c.effective_radius[k] = pairs[k].effective_radius;
-        c.effective_modulus[k] = pairs[k].effective_modulus;
+        c.set_pair(k, pairs[k]);
         // Separated, exactly touching, light and deep overlaps, and one NaN.
         c.overlap[k] = k % 8 == 0 ? -1e-6 : k % 8 == 1 ? 0.0 : 1e-9 * std::pow(10.0, k % 5) * (1 + k % 3);
     }
@@ -249,8 +249,7 @@ TEMPLATE_TEST_CASE("ContactModel::evaluate_lanes with the adhesive law, with and
             increment[k] = 1e-9 * unit(rng);
             c.overlap[k] = overlap[k];
             set_kinematics(c, k, normals[k], increment[k]);
-            c.effective_radius[k] = pairs[k].effective_radius;
-            c.effective_modulus[k] = pairs[k].effective_modulus;
+            c.set_pair(k, pairs[k]);
         }
         model.evaluate_lanes(c, [&](int k) -> typename Model::history_type& { return lane_histories[k]; },
                              [&](int k) { return pairs[k]; });
@@ -318,8 +317,7 @@ TEMPLATE_TEST_CASE("ElasticPlasticAdhesive lanes give evaluate() to the bit: pla
             }
             if (step == 200 && k == 9) overlap = std::numeric_limits<double>::quiet_NaN();
             c.overlap[k] = overlap;
-            c.effective_radius[k] = pairs[k].effective_radius;
-            c.effective_modulus[k] = pairs[k].effective_modulus;
+            c.set_pair(k, pairs[k]);
         }
         bool out_of_range = false;
         lane_kernel<Law>::evaluate(
@@ -391,6 +389,29 @@ TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", 
     for (int k = 0; k < width; ++k) CHECK(roots[k] == std::sqrt(k * 0.37));  // correctly rounded, as std::sqrt
 }
 
+TEMPLATE_TEST_CASE("lane_compress lists the flagged lanes in order, none to all", "[contact][lanes]", double, float) {
+    // double takes the AVX-512 compress where the build has it, float the portable loop; both
+    // must give the list a plain loop gives, for every density of flags (0 % to 100 %).
+    std::mt19937_64 rng(11);
+    for (int percent : {0, 3, 50, 97, 100}) {
+        std::bernoulli_distribution flagged(percent / 100.0);
+        for (int trial = 0; trial < 20; ++trial) {
+            LaneColumn<TestType> flag;
+            std::vector<int> expected;
+            for (int k = 0; k < lane_width; ++k) {
+                flag[k] = flagged(rng) ? TestType(1) : TestType(0);
+                if (flag[k] > TestType(0)) expected.push_back(k);
+            }
+            std::array<int, lane_width + 8> out;
+            out.fill(-1);
+            const int n = lane_compress<TestType>(flag, out);
+            INFO(percent << " % flagged, trial " << trial);
+            REQUIRE(n == static_cast<int>(expected.size()));
+            CHECK(std::vector<int>(out.begin(), out.begin() + n) == expected);
+        }
+    }
+}
+
 TEST_CASE("A user's law gets its own lane kernel by specialising lane_kernel; ContactModel uses it", "[contact][lanes]") {
     using Law = user_law::PlasticSetSpring<double>;
     using Model = ContactModel<Law, CoulombFriction<double>>;
@@ -425,8 +446,7 @@ TEST_CASE("A user's law gets its own lane kernel by specialising lane_kernel; Co
             increment[k] = 1e-9 * unit(rng);
             c.overlap[k] = overlap[k];
             set_kinematics(c, k, normals[k], increment[k]);
-            c.effective_radius[k] = pairs[k].effective_radius;
-            c.effective_modulus[k] = pairs[k].effective_modulus;
+            c.set_pair(k, pairs[k]);
         }
         for (int k = size; k < width; ++k) {  // as the engine fills unused lanes: a pair far apart
             c.overlap[k] = -1.0;
@@ -496,10 +516,7 @@ TEST_CASE("Coulomb lanes with per-pair friction and stiffness ratios give evalua
         std::vector<NormalResponse<double>> normal(size);
         std::vector<Vector3<double>> normals(size), increment(size);
         for (int k = 0; k < size; ++k) {
-            c.effective_radius[k] = pairs[k].effective_radius;
-            c.effective_modulus[k] = pairs[k].effective_modulus;
-            c.friction_coefficient[k] = pairs[k].friction_coefficient;
-            c.tangential_stiffness_ratio[k] = pairs[k].tangential_stiffness_ratio;
+            c.set_pair(k, pairs[k]);
             normals[k] = unit(rng);
             normal[k] = {1e-2 * uniform(rng), 2e-6 * (0.5 + uniform(rng)), NormalState::unloading};
             increment[k] = (k % 2 == 0 ? 1e-7 : 1e-10) * unit(rng);

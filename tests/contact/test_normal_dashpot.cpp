@@ -157,8 +157,7 @@ TEST_CASE("NormalDashpot<Hertz>: the lane kernel gives evaluate() to the bit") {
         c.overlap[k] = overlap(random);
         c.overlap_rate[k] = rate(random);
         c.effective_mass[k] = mass(random);
-        c.effective_radius[k] = pairs[k].effective_radius;
-        c.effective_modulus[k] = pairs[k].effective_modulus;
+        c.set_pair(k, pairs[k]);
     }
     NoHistory none;
     lane_kernel<NormalDashpot<Hertz<double>>>::evaluate(

@@ -231,14 +231,7 @@ private:
         const std::size_t pairs = in.list.num_pairs();
         Stage s;
         SpinStage spin;
-        if (uniform) {
-            s.law.effective_radius.fill(in.uniform.pair().effective_radius);
-            s.law.effective_modulus.fill(in.uniform.pair().effective_modulus);
-            if constexpr (Model::has_tangential) {
-                s.law.friction_coefficient.fill(in.uniform.pair().friction_coefficient);
-                s.law.tangential_stiffness_ratio.fill(in.uniform.pair().tangential_stiffness_ratio);
-            }
-        }
+        if (uniform) s.law.fill_pair(in.uniform.pair());
         for (std::size_t b = range.first; b < range.last; ++b) {
             const std::size_t begin = b * pair_block, end = std::min(pairs, begin + pair_block);
             // Most blocks touch no shared particle: they scatter as the serial loop does.
@@ -247,6 +240,7 @@ private:
             for (std::size_t start = begin; start < end; start += lane_width) {
                 const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
                 s.law.size = n;
+                prefetch_histories(in.store, std::min(pairs, start + lane_width), std::min(pairs, start + 2 * lane_width));
                 gather_lanes(in, s, spin, shifts, start, n);
                 lane_normals(s);
                 if constexpr (Rotations && Model::has_tangential) lane_add_spin(s, spin, in.spin_arm_overlap_share);
@@ -294,6 +288,18 @@ private:
         }
     }
 
+    // The histories of entries [begin, end), the next lane's, into the cache while this lane runs:
+    // the laws read them in a loop of loads that otherwise waits on each line (the adhesive law's
+    // 64-byte histories, 1.1 MB at N = 4000, do not stay in L2 between steps).
+    static void prefetch_histories(const ContactStore<history_type>& store, std::size_t begin, std::size_t end) noexcept {
+        if constexpr (!std::is_empty_v<history_type>) {
+            if (begin >= end) return;
+            const char* first = reinterpret_cast<const char*>(&store[begin]);
+            const char* last = reinterpret_cast<const char*>(&store[end - 1]) + sizeof(history_type);
+            for (const char* line = first; line < last; line += 64) __builtin_prefetch(line);
+        }
+    }
+
     // Stage 1, per entry: branch vector through the image fixed at the build, and the relative
     // velocity of the first particle's contact point, fluctuations plus the affine field across
     // the branch (the image of j moves with L (x_i + branch)). Unused lanes: a pair far apart, at rest.
@@ -336,15 +342,7 @@ private:
                 spin.wy_second[k] = w[j][1];
                 spin.wz_second[k] = w[j][2];
             }
-            if (!uniform) {
-                const PairProperties<T> pair = pair_properties_of(in.species, in.particles, i, j);
-                s.law.effective_radius[k] = pair.effective_radius;
-                s.law.effective_modulus[k] = pair.effective_modulus;
-                if constexpr (Model::has_tangential) {
-                    s.law.friction_coefficient[k] = pair.friction_coefficient;
-                    s.law.tangential_stiffness_ratio[k] = pair.tangential_stiffness_ratio;
-                }
-            }
+            if (!uniform) s.law.set_pair(k, pair_properties_of(in.species, in.particles, i, j));
         }
         for (int k = n; k < lane_width; ++k) {
             s.bx[k] = s.by[k] = s.bz[k] = T(0);

@@ -46,54 +46,63 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         using Column = LaneColumn<T>;
         // The lanes of each branch as lists, so that only the first pass branches per contact
         // (the states of neighbouring contacts do not predict each other).
-        std::array<int, w> loading, unloading, by_contact;
-        int n_loading = 0, n_unloading = 0, n_by_contact = 0;
-        // Lanes off the fast branches keep these harmless values (their results are not used).
-        Column h0, detach, radius, modulus, yield, adhesion_work;  // the pair's own r_pq, E_pq (as evaluate() reads them)
-        h0.fill(T(0));
-        detach.fill(T(0));
-        radius.fill(T(1));
-        modulus.fill(T(1));
-        yield.fill(T(0));
-        adhesion_work.fill(T(0));
+        std::array<int, w + 8> loading, unloading, by_contact;  // lane_compress's room
+        // Lanes off the fast branches keep harmless values (their results are not used).
+        Column h0, detach, radius, modulus, yield, adhesion_work;
+        Column evaluated, loading_flag, unloading_flag, by_contact_flag;  // 1 or 0 per lane
+        std::array<NormalState, w> state;
 
-        // 1. Per contact: the branch from the history; the pair's yield stress and w. (The pair is
-        // not kept: evaluate() takes few lanes, and calls pair(k) again for them.) Without
-        // branches: loading and unloading alternate from step to step in a compact, and the
-        // mispredicted branches of this pass were a third of the kernel's time. Each lane is
-        // appended to every list, and the list it belongs to keeps it.
+        // 1. The branch of each lane, from its history and overlap: a plain gather of the history,
+        // then the flags of all lanes at once, then the lists without branches (lane_compress:
+        // loading and unloading alternate from step to step in a compact, and branches on them
+        // mispredict). The pair's properties are the engine's columns (evaluate() takes few lanes,
+        // and calls pair(k)).
         for (int k = 0; k < c.size; ++k) {
-            auto& hist = history(k);
-            const PairProperties<T> p = pair(k);
-            const T h = c.overlap[k];
-            const bool evaluated = pair_needs_evaluation(h, law.interaction_range(p), hist);
-            const bool on_branch = (hist.state == NormalState::plastic) | (hist.state == NormalState::unloading);
-            const bool nan = h != h;  // evaluate() lets it poison the force
-            const bool is_loading = evaluated & !nan & on_branch & (h >= hist.max_indentation);
-            const bool is_unloading = evaluated & !nan & !is_loading & (hist.state == NormalState::unloading);
-            loading[n_loading] = k;
-            n_loading += is_loading;
-            unloading[n_unloading] = k;
-            n_unloading += is_unloading;
-            by_contact[n_by_contact] = k;
-            n_by_contact += evaluated & !is_loading & !is_unloading;
-            h0[k] = evaluated ? hist.max_indentation : T(0);
-            detach[k] = evaluated ? hist.detach_radius_ratio : T(0);
-            radius[k] = evaluated ? p.effective_radius : T(1);
-            modulus[k] = evaluated ? p.effective_modulus : T(1);
-            yield[k] = evaluated ? p.yield_stress : T(0);
-            adhesion_work[k] = evaluated ? p.work_of_adhesion : T(0);
+            const auto& hist = history(k);
+            h0[k] = hist.max_indentation;
+            detach[k] = hist.detach_radius_ratio;
+            state[k] = hist.state;
         }
-
-        // 2. All lanes: the loading radius, a0 of the branch, x and s of Eq. 9-10.
-        const T c2 = law.loading().similarity_constant();
-        Column loading_radius, a0, x, s, ratio;  // ratio: h_u / h_u(0), unclamped
+        for (int k = c.size; k < w; ++k) {
+            h0[k] = detach[k] = T(0);
+            state[k] = NormalState::separated;
+        }
+        const T range = law.interaction_range(PairProperties<T>{});  // the same for every pair (0)
         for (int k = 0; k < w; ++k) {
-            loading_radius[k] = T(2) * c2 * radius[k] * c.overlap[k];  // plastic_contact_radius(h)^2
-            a0[k] = T(2) * c2 * radius[k] * h0[k];                       // plastic_contact_radius(h0)^2
+            const T h = c.overlap[k];
+            // pair_needs_evaluation: in range, or a history that is active (in_contact(state)).
+            const bool active = (state[k] != NormalState::separated) & (state[k] != NormalState::detached);
+            const bool needed = (k < c.size) & (!(h < -range) | active);  // never a lane past size
+            const bool on_branch = (state[k] == NormalState::plastic) | (state[k] == NormalState::unloading);
+            const bool nan = h != h;  // evaluate() lets it poison the force
+            const bool is_loading = needed & !nan & on_branch & (h >= h0[k]);
+            const bool is_unloading = needed & !nan & !is_loading & (state[k] == NormalState::unloading);
+            evaluated[k] = lane_select(needed, T(1), T(0));
+            loading_flag[k] = lane_select(is_loading, T(1), T(0));
+            unloading_flag[k] = lane_select(is_unloading, T(1), T(0));
+            h0[k] = lane_select(needed, h0[k], T(0));
+            detach[k] = lane_select(needed, detach[k], T(0));
+            radius[k] = lane_select(needed, c.effective_radius[k], T(1));
+            modulus[k] = lane_select(needed, c.effective_modulus[k], T(1));
+            yield[k] = lane_select(needed, c.yield_stress[k], T(0));
+            adhesion_work[k] = lane_select(needed, c.work_of_adhesion[k], T(0));
         }
-        sqrt_lanes<T>(loading_radius);
+        for (int k = 0; k < w; ++k) by_contact_flag[k] = evaluated[k] - loading_flag[k] - unloading_flag[k];
+        const int n_loading = lane_compress<T>(loading_flag, loading);
+        int n_unloading = lane_compress<T>(unloading_flag, unloading);
+        int n_by_contact = lane_compress<T>(by_contact_flag, by_contact);
+
+        // 2. All lanes: the plastic contact radius, of h on the loading lanes and of h0 (a0 of the
+        // branch) on the others (one square root for both: a lane needs only one), then x and s
+        // of Eq. 9-10.
+        const T c2 = law.loading().similarity_constant();
+        Column a0, x, s, ratio;  // ratio: h_u / h_u(0), unclamped
+        for (int k = 0; k < w; ++k) {
+            // plastic_contact_radius(h)^2 or plastic_contact_radius(h0)^2, in its order of operations
+            a0[k] = T(2) * c2 * radius[k] * lane_select(loading_flag[k] > T(0), c.overlap[k], h0[k]);
+        }
         sqrt_lanes<T>(a0);
+        const Column& loading_radius = a0;  // on the loading lanes
         for (int k = 0; k < w; ++k) {
             const T full_recovery = T(2) * (T(3) * yield[k]) * a0[k] / modulus[k];
             ratio[k] = (h0[k] - c.overlap[k]) / full_recovery;

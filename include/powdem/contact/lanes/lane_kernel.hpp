@@ -16,8 +16,8 @@
 /// lane k < c.size, the result (and history(k)) must be what `law.evaluate` gives for that contact
 /// when pair_needs_evaluation holds, and no force, not touching, history untouched otherwise.
 /// Lanes k >= c.size hold separated pairs; their outputs must be 0 (not touching, no force).
-/// Anything per lane the standard columns lack (a plastic overlap, a work of adhesion) the kernel
-/// gathers from history(k) and pair(k) into columns of its own (LaneColumn<T>), and writes back
+/// The pair's properties are columns of ContactLanes; anything else per lane (a plastic overlap)
+/// the kernel gathers from history(k) into columns of its own (LaneColumn<T>), and writes back
 /// through history(k).
 ///
 /// The specialisation must be visible wherever ContactModel<..., Law, ...> is instantiated (include

@@ -87,6 +87,35 @@ template <Real T>
     return m[0];
 }
 
+/// The lane indices k whose flag[k] > 0, ascending, written to out[0, count); returns count.
+/// Branch-free (a kernel's branch lists: the branches of neighbouring contacts do not predict
+/// each other): AVX-512's compress of eight lanes at a time where the build has it, else each lane
+/// appended at the end and kept only where flagged. `out` has room for lane_width + 8 indices: the
+/// eight-lane form writes past the count.
+template <Real T>
+[[nodiscard]] inline int lane_compress(const LaneColumn<T>& flag, std::array<int, lane_width + 8>& out) noexcept {
+    int n = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    if constexpr (std::same_as<T, double>) {
+        const __m512d zero = _mm512_setzero_pd();
+        __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        const __m256i eight = _mm256_set1_epi32(8);
+        for (int k = 0; k < lane_width; k += 8) {
+            const __mmask8 m = _mm512_cmp_pd_mask(_mm512_loadu_pd(flag.data() + k), zero, _CMP_GT_OQ);
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.data() + n), _mm256_maskz_compress_epi32(m, index));
+            n += __builtin_popcount(static_cast<unsigned>(m));
+            index = _mm256_add_epi32(index, eight);
+        }
+        return n;
+    }
+#endif
+    for (int k = 0; k < lane_width; ++k) {
+        out[n] = k;
+        n += static_cast<int>(flag[k] > T(0));
+    }
+    return n;
+}
+
 /// Whether the target vectorises lane_select (64-bit lane masks need SSE4.2 on x86; AArch64 NEON
 /// and others have them). Where it does not, lanes would be scalar loops with more passes over
 /// memory than evaluate(): the engine evaluates contact by contact then.
