@@ -6,9 +6,9 @@
 ///
 /// The columns are those every model needs: the geometry and the pair's properties in, the normal
 /// and tangential forces out. A law's lane kernel (lane_kernel.hpp) reads whatever else it needs
-/// per lane (its history) through the history(k) callable it is given, into columns of its own. ContactModel::has_lane_kernel says whether a model can be
-/// evaluated in lanes; lanes give evaluate()'s results (tests/contact/test_contact_lanes.cpp,
-/// tests/simulation/test_lanes_engine.cpp).
+/// per lane (its history) through the history(k) callable it is given, into columns of its own.
+/// ContactModel::has_lane_kernel says whether a model can be evaluated in lanes; lanes give
+/// evaluate()'s results (tests/contact/test_contact_lanes.cpp, tests/simulation/test_lanes_engine.cpp).
 
 #include <limits>
 

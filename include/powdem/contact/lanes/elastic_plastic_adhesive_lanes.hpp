@@ -44,8 +44,8 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         constexpr int w = ContactLanes<T>::width;
         constexpr T pi = std::numbers::pi_v<T>;
         using Column = LaneColumn<T>;
-        // The lanes of each branch as lists, so that only the first pass branches per contact
-        // (the states of neighbouring contacts do not predict each other).
+        // The lanes of each branch as lists, so that no pass branches on a contact's state (the
+        // states of neighbouring contacts do not predict each other).
         std::array<int, w + 8> loading, unloading, by_contact;  // lane_compress's room
         // Lanes off the fast branches keep harmless values (their results are not used).
         Column h0, detach, radius, modulus, yield, adhesion_work;
