@@ -5,10 +5,10 @@
 /// then each particle's force from its pairs and, fused into the same pass, the second half kick.
 /// One thread adds each pair force straight to its two particles (the direct scatter). Several
 /// threads each take a contiguous chunk of the blocks: a particle whose entries all lie in one
-/// chunk gets its forces added straight, by that chunk's thread, in entry order; only a particle
-/// with entries in two chunks (a shared particle, near a chunk's edge) gathers its force from a
-/// per-entry buffer, in the order the serial loop added it. Nothing depends on the thread count:
-/// the same bits for any `threads`.
+/// chunk gets its forces added straight, by that chunk's thread, in entry order. A particle with
+/// entries in two chunks (a shared particle, near a chunk's edge) gets those of its first chunk so,
+/// and the later chunks' from a per-entry buffer after the loop, in the order the serial loop
+/// adds them. Nothing depends on the thread count: the same bits for any `threads`.
 
 #include <algorithm>
 #include <array>
@@ -129,7 +129,7 @@ public:
         // serially (the same bits either way).
         const int chunks = pair_loop_threads(threads, pairs) == chunks_ ? chunks_ : 1;
         gathered_ = chunks > 1;
-        const std::uint8_t* shared = gathered_ ? shared_.data() : nullptr;
+        const std::uint16_t* shared = gathered_ ? shared_.data() : nullptr;
         Vector3<T>* force = in.particles.force.data();
         Vector3<T>* torque = in.particles.torque.data();
         const std::size_t n = in.particles.size();
@@ -143,7 +143,7 @@ public:
             },
             [&](int c) {
                 const BlockRange range = chunk_blocks(blocks, static_cast<std::size_t>(chunks), static_cast<std::size_t>(c));
-                chunk_forces(in, range, shared, max_overlap_ratio);
+                chunk_forces(in, range, c, shared, max_overlap_ratio);
             });
         PairBlockSums<T> total;
         for (std::size_t b = 0; b < blocks; ++b) {
@@ -159,15 +159,17 @@ public:
         return total;
     }
 
-    /// Each shared particle's force (and torque) from the entries it takes part in: as second
-    /// particle (incidence, ascending) then as first (its row), the order of a serial loop over
-    /// entries; the others' forces are in place already. With kick_dt > 0 the same pass
+    /// Each shared particle's force (and torque) completed: its first chunk's thread added that
+    /// chunk's entries straight; the entries after that chunk follow from the per-entry buffers,
+    /// as second particle (incidence, ascending) then as first (its row), the order of a serial
+    /// loop over entries. The others' forces are in place already. With kick_dt > 0 the same pass
     /// does the second half kick (damped_half_kick, integrate/velocity_verlet.hpp) and returns the
     /// kinetic energy (1/2) sum m v^2 (+ I w^2); kick_dt = 0: no kick, 0.
     template <Damping<T> D>
     T gather_and_kick(const VerletList<T>& list, Particles<T>& particles, T kick_dt, const D& damping, int threads) noexcept {
         const bool gathered = gathered_;  // the last evaluate() ran in chunks
-        const std::uint8_t* shared = shared_.data();
+        const std::uint16_t* shared = shared_.data();
+        const std::size_t* chunk_end = chunk_end_.data();
         const T half = kick_dt / T(2);
         const std::size_t* rows = list.offsets().data();
         const std::size_t* inc_offsets = layout_.incidence_offsets().data();
@@ -182,17 +184,23 @@ public:
             for (std::size_t i = begin; i < end; ++i) {
                 const bool gather = gathered && shared[i] != 0;
                 if (gather) {
-                    Vector3<T> sum = Vector3<T>::Zero();
-                    for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) sum -= pf[inc[q]];
-                    for (std::size_t p = rows[i]; p < rows[i + 1]; ++p) sum += pf[p];
+                    const std::size_t later = chunk_end[shared[i] - 1];  // entries from here on are buffered
+                    Vector3<T> sum = force[i];
+                    for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) {
+                        if (inc[q] >= later) sum -= pf[inc[q]];
+                    }
+                    for (std::size_t p = std::max(rows[i], later); p < rows[i + 1]; ++p) sum += pf[p];
                     force[i] = sum;
                 }
                 const Vector3<T> f = force[i];
                 if constexpr (Rotations) {
                     if (gather) {
-                        Vector3<T> t = Vector3<T>::Zero();
-                        for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) t += pair_torque_second_[inc[q]];
-                        for (std::size_t p = rows[i]; p < rows[i + 1]; ++p) t += pair_torque_first_[p];
+                        const std::size_t later = chunk_end[shared[i] - 1];
+                        Vector3<T> t = particles.torque[i];
+                        for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) {
+                            if (inc[q] >= later) t += pair_torque_second_[inc[q]];
+                        }
+                        for (std::size_t p = std::max(rows[i], later); p < rows[i + 1]; ++p) t += pair_torque_first_[p];
                         particles.torque[i] = t;
                     }
                 }
@@ -221,9 +229,11 @@ private:
 
     // The entries of blocks [range.first, range.last): their forces and torques, and per block into
     // pair_blocks_ the stress sum, contact count and worst overlap. shared == nullptr (serial):
-    // every force onto particles.force. Else each force onto those of its particles that are not
-    // shared, and into pair_force_ if either is.
-    void chunk_forces(const PairForceInputs<Model>& in, BlockRange range, const std::uint8_t* shared, T max_overlap_ratio) {
+    // every force onto particles.force. Else, in chunk `chunk`, each force onto those of its
+    // particles that are not shared or whose first chunk this is, and into pair_force_ if either is
+    // neither.
+    void chunk_forces(const PairForceInputs<Model>& in, BlockRange range, int chunk, const std::uint16_t* shared,
+                      T max_overlap_ratio) {
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
         const bool uniform = in.uniform.uniform();
@@ -235,7 +245,8 @@ private:
         for (std::size_t b = range.first; b < range.last; ++b) {
             const std::size_t begin = b * pair_block, end = std::min(pairs, begin + pair_block);
             // Most blocks touch no shared particle: they scatter as the serial loop does.
-            const std::uint8_t* shared_here = shared != nullptr && block_shared_[b] != 0 ? shared : nullptr;
+            const std::uint16_t* shared_here = shared != nullptr && block_shared_[b] != 0 ? shared : nullptr;
+            const auto own = static_cast<std::uint16_t>(chunk + 1);  // shared_ of a particle whose first chunk this is
             PairBlockSums<T> block;
             for (std::size_t start = begin; start < end; start += lane_width) {
                 const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
@@ -251,7 +262,8 @@ private:
                 // Each force straight onto its two particles, entries in order. Entries where a particle
                 // is second lie in earlier rows than its own (second > first), so this adds in the order
                 // gather_and_kick does: the same bits, without the per-entry buffer. With chunks, a
-                // particle not shared has all its entries in this chunk, which one thread runs in order.
+                // particle not shared has all its entries in this chunk, which one thread runs in order;
+                // a shared one gets those of its first chunk so, before any other chunk's.
                 Vector3<T>* force = in.particles.force.data();
                 if (shared_here == nullptr) {
                     for (int k = 0; k < n; ++k) {
@@ -266,12 +278,14 @@ private:
                         const std::size_t p = start + static_cast<std::size_t>(k);
                         const std::size_t i = first[p], j = second[p];
                         const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
-                        if (shared_here[i] == 0) force[i] += f;
-                        if (shared_here[j] == 0) force[j] -= f;
-                        if ((shared_here[i] | shared_here[j]) != 0) out[p] = f;
+                        const bool straight_i = shared_here[i] == 0 || shared_here[i] == own;
+                        const bool straight_j = shared_here[j] == 0 || shared_here[j] == own;
+                        if (straight_i) force[i] += f;
+                        if (straight_j) force[j] -= f;
+                        if (!(straight_i && straight_j)) out[p] = f;
                     }
                 }
-                if constexpr (Rotations) store_torques(in, s, spin, start, n, shared_here);
+                if constexpr (Rotations) store_torques(in, s, spin, start, n, shared_here, own);
                 // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
                 block.stress.add_sum(lane_virial(s));
                 block.touching += lane_count(s);
@@ -409,7 +423,7 @@ private:
     // the particles (in the gather's order, as the forces) or, for a shared particle, stored per
     // entry for gather_and_kick. Without a tangential law there are none.
     void store_torques(const PairForceInputs<Model>& in, const Stage& s, SpinStage& spin, std::size_t start, int n,
-                       const std::uint8_t* shared) noexcept {
+                       const std::uint16_t* shared, std::uint16_t own) noexcept {
         if constexpr (Model::has_tangential) lane_torques(s, spin);
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
@@ -422,12 +436,12 @@ private:
                 on_second = Vector3<T>(spin.tx_second[k], spin.ty_second[k], spin.tz_second[k]);
             }
             const std::size_t i = first[p], j = second[p];
-            if (shared == nullptr || shared[i] == 0) {
+            if (shared == nullptr || shared[i] == 0 || shared[i] == own) {
                 torque[i] += on_first;
             } else {
                 pair_torque_first_[p] = on_first;
             }
-            if (shared == nullptr || shared[j] == 0) {
+            if (shared == nullptr || shared[j] == 0 || shared[j] == own) {
                 torque[j] += on_second;
             } else {
                 pair_torque_second_[p] = on_second;
@@ -436,13 +450,15 @@ private:
     }
 
     // Cuts the blocks into `chunks` contiguous chunks (chunk_blocks, one per thread) and marks
-    // shared every particle whose entries (its incidence, ascending, then its row) start and end
-    // in different chunks, or that has none (its gather writes 0); and every block with an entry of
-    // a shared particle.
+    // shared every particle whose entries (its incidence, ascending, then its row: ascending
+    // entries) start and end in different chunks, with 1 + the chunk of its first entry; and every
+    // block with an entry of a shared particle. A particle without entries keeps the force 0 that
+    // evaluate() starts from.
     void assign_chunks(const VerletList<T>& list, int chunks) {
         const std::size_t pairs = list.num_pairs();
         const std::size_t blocks = block_count(pairs, pair_block);
-        std::vector<std::size_t> ends(static_cast<std::size_t>(chunks));  // past-the-end entry of each chunk
+        std::vector<std::size_t>& ends = chunk_end_;  // past-the-end entry of each chunk
+        ends.resize(static_cast<std::size_t>(chunks));
         for (std::size_t c = 0; c < ends.size(); ++c) {
             ends[c] = std::min(pairs, chunk_blocks(blocks, ends.size(), c).last * pair_block);
         }
@@ -453,7 +469,7 @@ private:
         const std::size_t* inc_offsets = layout_.incidence_offsets().data();
         const std::uint32_t* inc = layout_.incidence().data();
         const std::size_t n = list.num_particles();
-        shared_.assign(n, 1);
+        shared_.assign(n, 0);
         shared_count_ = 0;
         for (std::size_t i = 0; i < n; ++i) {
             const bool as_second = inc_offsets[i + 1] > inc_offsets[i];
@@ -461,19 +477,23 @@ private:
             if (as_second || as_first) {
                 const std::size_t lo = as_second ? inc[inc_offsets[i]] : rows[i];
                 const std::size_t hi = as_first ? rows[i + 1] - 1 : inc[inc_offsets[i + 1] - 1];
-                shared_[i] = chunk_of(lo) == chunk_of(hi) ? 0 : 1;
+                const std::size_t first_chunk = chunk_of(lo);
+                if (first_chunk != chunk_of(hi)) shared_[i] = static_cast<std::uint16_t>(first_chunk + 1);
             }
-            shared_count_ += shared_[i];
+            shared_count_ += shared_[i] != 0 ? 1 : 0;
         }
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = list.neighbours().data();
         block_shared_.assign(blocks, 0);
-        for (std::size_t p = 0; p < pairs; ++p) block_shared_[p / pair_block] |= shared_[first[p]] | shared_[second[p]];
+        for (std::size_t p = 0; p < pairs; ++p) {
+            if ((shared_[first[p]] | shared_[second[p]]) != 0) block_shared_[p / pair_block] = 1;
+        }
         chunks_ = chunks;
     }
 
     PairLayout<T> layout_;
-    std::vector<std::uint8_t> shared_;           // per particle, chunks_ > 1: 1 if its force is gathered
+    std::vector<std::uint16_t> shared_;          // per particle, chunks_ > 1: 0, or 1 + its first chunk (its force is completed in gather_and_kick)
+    std::vector<std::size_t> chunk_end_;         // chunks_ > 1: past-the-end entry of each chunk
     std::vector<std::uint8_t> block_shared_;     // per pair block, chunks_ > 1: 1 if an entry has a shared particle
     int chunks_ = 1;
     bool gathered_ = false;                      // the last evaluate() left shared particles to gather
