@@ -179,31 +179,29 @@ public:
         Vector3<T>* v = particles.velocity.data();
         const T* m = particles.mass.data();
         const std::size_t n = particles.size();
+        // Shared particle i's sum from `later` on, in entry order: on_second(e) of its entries as
+        // second particle (incidence, ascending), then on_first(e) of its row.
+        const auto complete = [&](std::size_t i, std::size_t later, Vector3<T> sum, auto&& on_second, auto&& on_first) {
+            for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) {
+                if (inc[q] >= later) sum += on_second(inc[q]);
+            }
+            for (std::size_t p = std::max(rows[i], later); p < rows[i + 1]; ++p) sum += on_first(p);
+            return sum;
+        };
         parallel_blocks(n, particle_block, threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
             T energy = T(0);
             for (std::size_t i = begin; i < end; ++i) {
-                const bool gather = gathered && shared[i] != 0;
-                if (gather) {
+                if (gathered && shared[i] != 0) {
                     const std::size_t later = chunk_end[shared[i] - 1];  // entries from here on are buffered
-                    Vector3<T> sum = force[i];
-                    for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) {
-                        if (inc[q] >= later) sum -= pf[inc[q]];
+                    force[i] = complete(i, later, force[i], [&](std::size_t e) -> Vector3<T> { return -pf[e]; },
+                                        [&](std::size_t e) -> Vector3<T> { return pf[e]; });
+                    if constexpr (Rotations) {
+                        particles.torque[i] = complete(
+                            i, later, particles.torque[i], [&](std::size_t e) -> Vector3<T> { return pair_torque_second_[e]; },
+                            [&](std::size_t e) -> Vector3<T> { return pair_torque_first_[e]; });
                     }
-                    for (std::size_t p = std::max(rows[i], later); p < rows[i + 1]; ++p) sum += pf[p];
-                    force[i] = sum;
                 }
                 const Vector3<T> f = force[i];
-                if constexpr (Rotations) {
-                    if (gather) {
-                        const std::size_t later = chunk_end[shared[i] - 1];
-                        Vector3<T> t = particles.torque[i];
-                        for (std::size_t q = inc_offsets[i]; q < inc_offsets[i + 1]; ++q) {
-                            if (inc[q] >= later) t += pair_torque_second_[inc[q]];
-                        }
-                        for (std::size_t p = std::max(rows[i], later); p < rows[i + 1]; ++p) t += pair_torque_first_[p];
-                        particles.torque[i] = t;
-                    }
-                }
                 if (kick_dt > T(0)) {
                     damped_half_kick(v[i], f, m[i], half, damping);
                     energy += m[i] * v[i].squaredNorm();
