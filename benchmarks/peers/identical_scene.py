@@ -102,6 +102,7 @@ def parse_args(argv):
         p.error("--lammps: the names must differ (%s)" % ", ".join(n for n, _ in builds))
     if not (a.powdem_bench.is_file() and os.access(a.powdem_bench, os.X_OK)):
         p.error("--powdem-bench = '%s' is not an executable" % a.powdem_bench)
+    a.powdem_bench = a.powdem_bench.resolve()  # the runs start in their log folders
     a.builds = builds
     a.states = a.states or a.out / "states"
     return a

@@ -254,3 +254,28 @@ TEMPLATE_TEST_CASE("PeriodicCell rejects a cutoff too large for the cell, naming
         REQUIRE_FALSE(sheared.fits(T(1.42)));  // 2 / sqrt(2) = 1.414
     }
 }
+
+TEMPLATE_TEST_CASE("round_to_integer is nearbyint in the default rounding mode", "[cell]", float, double) {
+    using T = TestType;
+    using powdem::detail::round_to_integer;
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<T> wide(T(-1e6), T(1e6));
+    std::uniform_real_distribution<T> narrow(T(-3), T(3));
+    for (int k = 0; k < 20000; ++k) {
+        const T s = (k % 2 == 0) ? wide(rng) : narrow(rng);
+        INFO("s = " << s);
+        REQUIRE(round_to_integer(s) == std::nearbyint(s));
+    }
+    // Ties go to even, as nearbyint's default mode; signed zeros keep no sign (either is an integer).
+    for (const T s : {T(0.5), T(1.5), T(2.5), T(-0.5), T(-1.5), T(-2.5), T(0), T(-0.0)}) {
+        INFO("s = " << s);
+        REQUIRE(round_to_integer(s) == std::nearbyint(s));
+    }
+    // The largest values rounded, and beyond them the value itself (integral there, or within 1/2).
+    const T edge = std::ldexp(T(1), std::numeric_limits<T>::digits - 2);
+    REQUIRE(round_to_integer(std::nextafter(edge, T(0))) == std::nearbyint(std::nextafter(edge, T(0))));
+    REQUIRE(round_to_integer(-std::nextafter(edge, T(0))) == std::nearbyint(-std::nextafter(edge, T(0))));
+    REQUIRE(round_to_integer(T(4) * edge + T(4)) == T(4) * edge + T(4));
+    REQUIRE(round_to_integer(std::numeric_limits<T>::infinity()) == std::numeric_limits<T>::infinity());
+    REQUIRE(std::isnan(round_to_integer(std::numeric_limits<T>::quiet_NaN())));
+}

@@ -247,6 +247,62 @@ TEMPLATE_TEST_CASE("Displacement bound: two largest displacements, lattice shift
     }
 }
 
+TEMPLATE_TEST_CASE("Displacement bound: the two largest of every particle's displacement, any block or tail",
+                   "[neighbour]", float, double) {
+    using T = TestType;
+    // 2501 particles: two full blocks of 1024, a last one whose batches of eight end in a tail of 5.
+    Scene<T> s = powdem_test::random_scene<T>("dilute", 37, 2501, 0.3, 1.0, 1.0, powdem_test::triclinic_shape());
+    VerletList<T> list(T(0.2));
+    REQUIRE(list.update(s.cell, s.x(), s.r()).rebuilt);
+    const std::vector<Vector3<T>> built = s.positions;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<T> step(T(-0.02), T(0.02));
+    std::uniform_int_distribution<int> shift(-1, 1);
+    for (auto& x : s.positions) {
+        x += Vector3<T>(step(rng), step(rng), step(rng)) + s.cell.lattice_vector(Eigen::Vector3i(shift(rng), shift(rng), shift(rng)));
+    }
+    // The reference: each particle's displacement from its built position, to its nearest lattice
+    // image by an explicit search over the 27 shifts, then the two largest (the cell did not deform).
+    std::vector<T> u;
+    for (std::size_t i = 0; i < s.positions.size(); ++i) {
+        T best = std::numeric_limits<T>::infinity();
+        for (int a = -2; a <= 2; ++a)
+            for (int b = -2; b <= 2; ++b)
+                for (int c = -2; c <= 2; ++c)
+                    best = std::min(best, (s.positions[i] - built[i] - s.cell.lattice_vector(Eigen::Vector3i(a, b, c))).norm());
+        u.push_back(best);
+    }
+    for (const std::size_t moved : {std::size_t(1500), std::size_t(2499)}) {  // the largest, in a batch and in the tail
+        s.positions[moved] += Vector3<T>(T(0.05), T(0), T(0));
+        u[moved] = (s.positions[moved] - built[moved]).norm();
+        for (int a = -1; a <= 1; ++a)
+            for (int b = -1; b <= 1; ++b)
+                for (int c = -1; c <= 1; ++c)
+                    u[moved] = std::min(u[moved], (s.positions[moved] - built[moved] - s.cell.lattice_vector(Eigen::Vector3i(a, b, c))).norm());
+    }
+    std::sort(u.begin(), u.end(), std::greater<T>());
+    // Displacements of ~0.05 in a cell of edge ~33, reached through reduced coordinates: a few
+    // ulps of the cell size per coordinate, with room.
+    const T tol = T(256) * std::numeric_limits<T>::epsilon() * T(40);
+    INFO("reference " << u[0] << " + " << u[1] << ", bound " << list.displacement_bound(s.cell, s.x()));
+    REQUIRE(list.displacement_bound(s.cell, s.x()) == Approx(u[0] + u[1]).margin(tol));
+    REQUIRE(list.displacement_bound(s.cell, s.x(), 2) == list.displacement_bound(s.cell, s.x()));
+
+    SECTION("a non-finite position in a batch or in the tail makes the bound NaN") {
+        for (const std::size_t bad : {std::size_t(17), std::size_t(2500)}) {
+            for (const T value : {std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity()}) {
+                Scene<T> broken = s;
+                broken.positions[bad][1] = value;
+                INFO("particle " << bad << " at " << value);
+                REQUIRE(std::isnan(list.displacement_bound(broken.cell, broken.x())));
+                const auto update = list.update(broken.cell, broken.x(), broken.r());
+                REQUIRE(update.status == NeighbourStatus::non_finite_position);
+                REQUIRE(update.particle == bad);
+            }
+        }
+    }
+}
+
 TEST_CASE("Verlet list reports bad input through a status and keeps its previous state", "[neighbour]") {
     auto scene =
         powdem_test::random_scene<double>("dilute", 41, 100, 0.3, 1.0, 1.0, powdem_test::cube_shape());

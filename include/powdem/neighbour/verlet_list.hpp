@@ -62,6 +62,7 @@
 
 #include "powdem/cell/detail/matrix_exponential.hpp"  // max_abs_row_sum
 #include "powdem/cell/detail/round_nearest.hpp"
+#include "powdem/contact/detail/branchless.hpp"
 #include "powdem/cell/periodic_cell.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/parallel.hpp"
@@ -215,12 +216,33 @@ public:
         // of a 2-thread step); the result does not depend on the blocks.
         constexpr std::size_t block = 1024;
         top_two_.assign(block_count(positions.size(), block), TopTwo{});
+        // Per particle the same formula in plain scalar loops that the compiler vectorises, eight
+        // running top twos (which two values are largest does not depend on the order), then
+        // their merge: a quarter of the cost of one particle at a time through Eigen's 3-vectors
+        // and a branch per particle.
+        const Vector3<T>* x = positions.data();
+        const Vector3<T>* x0 = reference_.data();
         parallel_blocks(positions.size(), block, threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
+            constexpr int ways = 8;
+            T u1[ways] = {}, u2[ways] = {}, bad[ways] = {};  // bad: non-finite u seen (1) or not (0)
+            std::size_t i = begin;
+            for (; i + ways <= end; i += ways) {
+                for (int w = 0; w < ways; ++w) {
+                    const T u = squared_displacement(h, h_inv, x[i + w], x0[i + w]);
+                    bad[w] = detail::select_bits(u - u == T(0), bad[w], T(1));  // u - u: NaN for inf and NaN
+                    const T lower = detail::select_bits(u < u1[w], u, u1[w]);  // the one of u, u1 not kept as u1
+                    u2[w] = detail::select_bits(lower > u2[w], lower, u2[w]);
+                    u1[w] = detail::select_bits(u > u1[w], u, u1[w]);
+                }
+            }
             TopTwo t;
-            for (std::size_t i = begin; i < end; ++i) {
-                Vector3<T> ds = h_inv * positions[i] - reference_[i];
-                for (int k = 0; k < 3; ++k) ds[k] -= detail::round_nearest(ds[k]);
-                const T u = (h * ds).squaredNorm();
+            for (int w = 0; w < ways; ++w) {
+                t.finite = t.finite && bad[w] == T(0);
+                t.add(u1[w]);
+                t.add(u2[w]);
+            }
+            for (; i < end; ++i) {
+                const T u = squared_displacement(h, h_inv, x[i], x0[i]);
                 t.finite = t.finite && std::isfinite(u);
                 t.add(u);
             }
@@ -273,6 +295,23 @@ private:
     static T spectral_norm_bound(const Matrix3<T>& g) noexcept {
         const Matrix3<T> g_transposed = g.transpose();  // ||G||_1 = ||G^T||_inf
         return std::sqrt(detail::max_abs_row_sum(g_transposed) * detail::max_abs_row_sum(g));
+    }
+
+    // |H ((H^-1 x - S0) reduced modulo 1)|^2: particle x's squared non-affine displacement since
+    // the build (reference S0, reduced coordinates), written out so that loops over particles
+    // vectorise. A non-finite x gives a non-finite result.
+    static T squared_displacement(const Matrix3<T>& h, const Matrix3<T>& h_inv, const Vector3<T>& x,
+                                  const Vector3<T>& x0) noexcept {
+        T ds[3], u = T(0);
+        for (int r = 0; r < 3; ++r) {
+            ds[r] = ((h_inv(r, 0) * x[0] + h_inv(r, 1) * x[1]) + h_inv(r, 2) * x[2]) - x0[r];
+            ds[r] -= detail::round_to_integer(ds[r]);
+        }
+        for (int r = 0; r < 3; ++r) {
+            const T d = (h(r, 0) * ds[0] + h(r, 1) * ds[1]) + h(r, 2) * ds[2];
+            u += d * d;
+        }
+        return u;
     }
 
     // The two largest squared displacements of a block of particles (displacement_bound).

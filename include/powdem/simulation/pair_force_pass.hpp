@@ -262,13 +262,18 @@ private:
                 // gather_and_kick does: the same bits, without the per-entry buffer. With chunks, a
                 // particle not shared has all its entries in this chunk, which one thread runs in order;
                 // a shared one gets those of its first chunk so, before any other chunk's.
+                if constexpr (Rotations && Model::has_tangential) lane_torques(s, spin);
                 Vector3<T>* force = in.particles.force.data();
                 if (shared_here == nullptr) {
-                    for (int k = 0; k < n; ++k) {
-                        const std::size_t p = start + static_cast<std::size_t>(k);
-                        const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
-                        force[first[p]] += f;
-                        force[second[p]] -= f;
+                    if constexpr (Rotations && Model::has_tangential) {
+                        scatter_with_torques(in, s, spin, start, n);
+                    } else {
+                        for (int k = 0; k < n; ++k) {
+                            const std::size_t p = start + static_cast<std::size_t>(k);
+                            const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
+                            force[first[p]] += f;
+                            force[second[p]] -= f;
+                        }
                     }
                 } else {
                     Vector3<T>* out = pair_force_.data();
@@ -283,7 +288,9 @@ private:
                         if (!(straight_i && straight_j)) out[p] = f;
                     }
                 }
-                if constexpr (Rotations) store_torques(in, s, spin, start, n, shared_here, own);
+                if constexpr (Rotations) {
+                    if (shared_here != nullptr) store_torques(in, spin, start, n, shared_here, own);
+                }
                 // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
                 block.stress.add_sum(lane_virial(s));
                 block.touching += lane_count(s);
@@ -417,12 +424,45 @@ private:
         }
     }
 
-    // Rotations: the torques of the tangential force (stage 4b, lane_torques), added straight to
-    // the particles (in the gather's order, as the forces) or, for a shared particle, stored per
-    // entry for gather_and_kick. Without a tangential law there are none.
-    void store_torques(const PairForceInputs<Model>& in, const Stage& s, SpinStage& spin, std::size_t start, int n,
+    // Rotations with a tangential law, serial or a block without shared particles: each entry's
+    // force and torques (stage 4b, lane_torques) straight onto its two particles, entries in order.
+    // A row's first particle keeps its force and torque sums in registers until its row ends: the
+    // same additions in the same order as adding to memory entry by entry, without two chains of
+    // loads that wait on the previous entry's stores (5.7 % of the identical scene's step at
+    // N = 4000). Forces alone gain nothing from it: the branch at each row's end mispredicts.
+    void scatter_with_torques(const PairForceInputs<Model>& in, const Stage& s, const SpinStage& spin,
+                              std::size_t start, int n) noexcept {
+        const std::uint32_t* first = layout_.first().data();
+        const std::uint32_t* second = in.list.neighbours().data();
+        Vector3<T>* force = in.particles.force.data();
+        Vector3<T>* torque = in.particles.torque.data();
+        std::size_t row = first[start];  // second > first: no entry of this row writes row's sums
+        Vector3<T> row_force = force[row], row_torque = torque[row];
+        for (int k = 0; k < n; ++k) {
+            const std::size_t p = start + static_cast<std::size_t>(k);
+            const std::size_t i = first[p], j = second[p];
+            if (i != row) {
+                force[row] = row_force;
+                torque[row] = row_torque;
+                row_force = force[i];
+                row_torque = torque[i];
+                row = i;
+            }
+            const Vector3<T> f(s.fx[k], s.fy[k], s.fz[k]);
+            row_force += f;
+            force[j] -= f;
+            row_torque += Vector3<T>(spin.tx_first[k], spin.ty_first[k], spin.tz_first[k]);
+            torque[j] += Vector3<T>(spin.tx_second[k], spin.ty_second[k], spin.tz_second[k]);
+        }
+        force[row] = row_force;
+        torque[row] = row_torque;
+    }
+
+    // Rotations, a block with shared particles: the torques of the tangential force (stage 4b,
+    // lane_torques), added straight to the particles (in the gather's order, as the forces) or, for
+    // a shared particle, stored per entry for gather_and_kick. Without a tangential law there are none.
+    void store_torques(const PairForceInputs<Model>& in, const SpinStage& spin, std::size_t start, int n,
                        const std::uint16_t* shared, std::uint16_t own) noexcept {
-        if constexpr (Model::has_tangential) lane_torques(s, spin);
         const std::uint32_t* first = layout_.first().data();
         const std::uint32_t* second = in.list.neighbours().data();
         Vector3<T>* torque = in.particles.torque.data();

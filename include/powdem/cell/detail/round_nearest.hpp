@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "powdem/core/types.hpp"
 
@@ -21,6 +22,19 @@ T round_nearest(T s) noexcept {
         return static_cast<T>(static_cast<std::int32_t>(s + std::copysign(T(0.5), s)));
     }
     return std::nearbyint(s);  // huge or NaN: already integral, or NaN propagates
+}
+
+/// The nearest integer, ties to even, in plain arithmetic that a loop over values vectorises on
+/// any x86-64 (no round instruction, no conversion to an integer): adding and subtracting
+/// 1.5 2^(p-1) leaves s rounded in the default rounding mode, for |s| < 2^(p-2). Larger values,
+/// infinities and NaN are returned as they are (a reduced coordinate is never that large). Needs
+/// the arithmetic kept as written (no -ffast-math).
+template <Real T>
+T round_to_integer(T s) noexcept {
+    constexpr T magic = T(1.5) * T(std::uint64_t(1) << (std::numeric_limits<T>::digits - 1));
+    constexpr T integral = T(std::uint64_t(1) << (std::numeric_limits<T>::digits - 2));
+    const T rounded = (s + magic) - magic;
+    return std::abs(s) < integral ? rounded : s;
 }
 
 }  // namespace powdem::detail
