@@ -62,8 +62,8 @@
 
 #include "powdem/cell/detail/matrix_exponential.hpp"  // max_abs_row_sum
 #include "powdem/cell/detail/round_nearest.hpp"
-#include "powdem/contact/detail/branchless.hpp"
 #include "powdem/cell/periodic_cell.hpp"
+#include "powdem/core/detail/branchless.hpp"
 #include "powdem/core/error.hpp"
 #include "powdem/core/parallel.hpp"
 #include "powdem/core/types.hpp"
@@ -224,12 +224,14 @@ public:
         const Vector3<T>* x0 = reference_.data();
         parallel_blocks(positions.size(), block, threads, [&](std::size_t b, std::size_t begin, std::size_t end) {
             constexpr int ways = 8;
-            T u1[ways] = {}, u2[ways] = {}, bad[ways] = {};  // bad: non-finite u seen (1) or not (0)
+            // poison: the sum of u - u, 0 while every u is finite and NaN from the first that is not.
+            // The selects go through the bits: g++ vectorises neither std::max nor ?: on doubles here.
+            T u1[ways] = {}, u2[ways] = {}, poison[ways] = {};
             std::size_t i = begin;
             for (; i + ways <= end; i += ways) {
                 for (int w = 0; w < ways; ++w) {
                     const T u = squared_displacement(h, h_inv, x[i + w], x0[i + w]);
-                    bad[w] = detail::select_bits(u - u == T(0), bad[w], T(1));  // u - u: NaN for inf and NaN
+                    poison[w] += u - u;
                     const T lower = detail::select_bits(u < u1[w], u, u1[w]);  // the one of u, u1 not kept as u1
                     u2[w] = detail::select_bits(lower > u2[w], lower, u2[w]);
                     u1[w] = detail::select_bits(u > u1[w], u, u1[w]);
@@ -237,7 +239,7 @@ public:
             }
             TopTwo t;
             for (int w = 0; w < ways; ++w) {
-                t.finite = t.finite && bad[w] == T(0);
+                t.finite = t.finite && poison[w] == T(0);
                 t.add(u1[w]);
                 t.add(u2[w]);
             }

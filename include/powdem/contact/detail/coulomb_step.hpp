@@ -11,7 +11,7 @@
 
 #include <limits>
 
-#include "powdem/contact/detail/branchless.hpp"
+#include "powdem/core/detail/branchless.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem::detail::coulomb {

@@ -14,7 +14,7 @@
 #include <immintrin.h>
 #endif
 
-#include "powdem/contact/detail/branchless.hpp"
+#include "powdem/core/detail/branchless.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// A select through the bits, shared by the scalar laws and their lane kernels so that both run
-/// the same operations (lanes/lane_math.hpp exposes it as lane_select).
+/// the same operations (contact/lanes/lane_math.hpp exposes it as lane_select), and by the
+/// neighbour list's vectorised skin check.
 
 #include <bit>
 #include <cstdint>
