@@ -10,7 +10,8 @@ keys of faultlib.TIMING_KEYS aside) and its history.csv byte for byte. After eve
 B may be truncated (faultlib.folder_problems), and the temporaries a kill leaves must be gone once
 the next start has got going.
 
-Each kill's moment is drawn with a seeded generator (the seed is printed; --seed repeats a run):
+Each kill's moment is drawn with a seeded generator (the seed is printed, and a failed run's is
+appended to SCRATCH/../kill_resume.failed-seeds; --seed repeats a run):
   timer       a random time after the start, at most (uninterrupted wall time) / kills, so that
               the kills cannot add up to a finished run
   checkpoint  as soon as a checkpoint write is seen (a temporary or a new checkpoint.ckpt)
@@ -126,6 +127,8 @@ def main():
     if unknown or a.kills < 1:
         sys.exit(f"kill_resume.py: unknown modes {unknown} or --kills {a.kills} < 1")
     print(f"kill_resume.py: seed {seed} (repeat with --seed {seed}), {a.kills} kills, modes {modes}", flush=True)
+    FAILED_SEEDS["file"] = a.dir.parent / "kill_resume.failed-seeds"
+    FAILED_SEEDS["seed"] = seed
     rng = random.Random(seed)
 
     shutil.rmtree(a.dir, ignore_errors=True)
@@ -218,5 +221,28 @@ def main():
     return faultlib.finish("kill_resume.py")
 
 
+# A failed run's seed, appended to SCRATCH/../kill_resume.failed-seeds: the next ctest run
+# overwrites LastTest.log and SCRATCH, and a kill moment that fails once in many runs is only
+# found again with its seed.
+FAILED_SEEDS = {}
+
+
+def record_failed_seed(code):
+    if code in (0, None) or "seed" not in FAILED_SEEDS:
+        return
+    first_line = str(code).splitlines()[0][:200] if str(code) else "?"
+    line = f"{time.strftime('%Y-%m-%d %H:%M:%S')} seed {FAILED_SEEDS['seed']} failed ({first_line}); " \
+           f"repeat with --seed {FAILED_SEEDS['seed']}\n"
+    FAILED_SEEDS["file"].parent.mkdir(parents=True, exist_ok=True)
+    with open(FAILED_SEEDS["file"], "a") as f:
+        f.write(line)
+    print(f"kill_resume.py: seed recorded in {FAILED_SEEDS['file']}", flush=True)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        code = main()
+    except SystemExit as stop:
+        code = stop.code
+    record_failed_seed(code)
+    sys.exit(code)
