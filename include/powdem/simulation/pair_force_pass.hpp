@@ -276,7 +276,10 @@ private:
                         }
                     }
                 } else {
+                    // A shared particle's force and torque from a later chunk go to the per-entry
+                    // buffers for gather_and_kick (with rotations but no tangential law, torques 0).
                     Vector3<T>* out = pair_force_.data();
+                    Vector3<T>* torque = in.particles.torque.data();
                     for (int k = 0; k < n; ++k) {
                         const std::size_t p = start + static_cast<std::size_t>(k);
                         const std::size_t i = first[p], j = second[p];
@@ -286,10 +289,24 @@ private:
                         if (straight_i) force[i] += f;
                         if (straight_j) force[j] -= f;
                         if (!(straight_i && straight_j)) out[p] = f;
+                        if constexpr (Rotations) {
+                            Vector3<T> on_first = Vector3<T>::Zero(), on_second = Vector3<T>::Zero();
+                            if constexpr (Model::has_tangential) {
+                                on_first = Vector3<T>(spin.tx_first[k], spin.ty_first[k], spin.tz_first[k]);
+                                on_second = Vector3<T>(spin.tx_second[k], spin.ty_second[k], spin.tz_second[k]);
+                            }
+                            if (straight_i) {
+                                torque[i] += on_first;
+                            } else {
+                                pair_torque_first_[p] = on_first;
+                            }
+                            if (straight_j) {
+                                torque[j] += on_second;
+                            } else {
+                                pair_torque_second_[p] = on_second;
+                            }
+                        }
                     }
-                }
-                if constexpr (Rotations) {
-                    if (shared_here != nullptr) store_torques(in, spin, start, n, shared_here, own);
                 }
                 // Love-Weber (Eq. 15): branch times the force on the second particle, -f.
                 block.stress.add_sum(lane_virial(s));
@@ -456,35 +473,6 @@ private:
         }
         force[row] = row_force;
         torque[row] = row_torque;
-    }
-
-    // Rotations, a block with shared particles: the torques of the tangential force (stage 4b,
-    // lane_torques), added straight to the particles (in the gather's order, as the forces) or, for
-    // a shared particle, stored per entry for gather_and_kick. Without a tangential law there are none.
-    void store_torques(const PairForceInputs<Model>& in, const SpinStage& spin, std::size_t start, int n,
-                       const std::uint16_t* shared, std::uint16_t own) noexcept {
-        const std::uint32_t* first = layout_.first().data();
-        const std::uint32_t* second = in.list.neighbours().data();
-        Vector3<T>* torque = in.particles.torque.data();
-        for (int k = 0; k < n; ++k) {
-            const std::size_t p = start + static_cast<std::size_t>(k);
-            Vector3<T> on_first = Vector3<T>::Zero(), on_second = Vector3<T>::Zero();
-            if constexpr (Model::has_tangential) {
-                on_first = Vector3<T>(spin.tx_first[k], spin.ty_first[k], spin.tz_first[k]);
-                on_second = Vector3<T>(spin.tx_second[k], spin.ty_second[k], spin.tz_second[k]);
-            }
-            const std::size_t i = first[p], j = second[p];
-            if (shared == nullptr || shared[i] == 0 || shared[i] == own) {
-                torque[i] += on_first;
-            } else {
-                pair_torque_first_[p] = on_first;
-            }
-            if (shared == nullptr || shared[j] == 0 || shared[j] == own) {
-                torque[j] += on_second;
-            } else {
-                pair_torque_second_[p] = on_second;
-            }
-        }
     }
 
     // Cuts the blocks into `chunks` contiguous chunks (chunk_blocks, one per thread) and marks
