@@ -363,7 +363,7 @@ private:
             if (recovered >= u.consistent_recovered_indentation(x_fail)) return detach(history);
             const T x = consistent_radius_ratio(u, recovered, x_fail);
             // sqrt(1 - x^2) from the elastic part of the recovery, exact at the band's edge.
-            const T s = std::clamp((recovered - u.punch_displacement(x)) / u.full_recovery(), T(0), T(1));
+            const T s = std::clamp(u.recovery_fraction(recovered - u.punch_displacement(x)), T(0), T(1));
             return {u.load_without_adhesion(x, s) + u.adhesion_load(x), x * a0, NormalState::unloading};
         } else {
             const auto point = u.load_at_recovery(recovered);  // inverse of Eq. 10, then Eq. 11

@@ -180,11 +180,15 @@ public:
         return full_recovery() * std::sqrt((T(1) - x) * (T(1) + x));
     }
 
+    // s = h_u / h_u(0), the fraction of the full recovery, as h_u E_pq / (2 p0 a0): one division
+    // (the lane kernel of the unloading law computes it the same way).
+    [[nodiscard]] T recovery_fraction(T recovered) const noexcept { return recovered * e_ / (T(2) * p0_ * a0_); }
+
     // Inverse of Eq. 10: x = sqrt(1 - s^2), s = h_u / h_u(0), clamped to [0, 1]; NaN propagates.
     // The factored form (1 - s)(1 + s) avoids rounding s^2 near x = 0 (s -> 1); there the problem
     // itself loses (s/x)^2 of relative precision.
     [[nodiscard]] T radius_ratio(T recovered) const noexcept {
-        const T s = recovered / full_recovery();
+        const T s = recovery_fraction(recovered);
         if (std::isnan(s)) return s;
         if (s <= T(0)) return T(1);
         if (s >= T(1)) return T(0);
@@ -196,10 +200,11 @@ public:
         return T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x);
     }
 
-    // Second term of Eq. 11: -2 sqrt(2 pi w E_pq) a^(3/2) (tensile).
+    // Second term of Eq. 11: -2 sqrt(2 pi w E_pq) a^(3/2) (tensile), as -2 sqrt(2 pi w E_pq a) a:
+    // one square root.
     [[nodiscard]] T adhesion_load(T x) const noexcept {
         const T a = x * a0_;
-        return -T(2) * std::sqrt(T(2) * detail::pi_v<T> * w_ * e_) * a * std::sqrt(a);
+        return -T(2) * std::sqrt(T(2) * detail::pi_v<T> * w_ * e_ * a) * a;
     }
 
     // Eq. 11
@@ -215,7 +220,7 @@ public:
     };
     [[nodiscard]] LoadAtRecovery load_at_recovery(T recovered) const noexcept {
         const T x = radius_ratio(recovered);
-        const T s = std::clamp(recovered / full_recovery(), T(0), T(1));
+        const T s = std::clamp(recovery_fraction(recovered), T(0), T(1));
         return {x, T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x, s)};
     }
 

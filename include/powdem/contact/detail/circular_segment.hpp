@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "powdem/contact/detail/arc_cosine.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem::detail {
@@ -47,11 +48,12 @@ T circular_segment(T x) {
 }
 
 /// The same f(x) when s = sqrt(1 - x^2) is known more precisely than x (near x = 1, where
-/// x = sqrt(1 - s^2) rounds away the small s): asin(x) = acos(s) and x sqrt(1 - x^2) = x s.
+/// x = sqrt(1 - s^2) rounds away the small s): asin(x) = acos(s) and x sqrt(1 - x^2) = x s. The
+/// arc is arc_cosine (arc_cosine.hpp), which the lane kernel of the unloading law also runs.
 template <Real T>
 T circular_segment(T x, T s) {
     if (x < circular_segment_series_limit<T>) return x * x * x * circular_segment_over_cube(x);
-    return std::acos(s) - x * s;
+    return arc_cosine(s) - x * s;
 }
 
 }  // namespace powdem::detail

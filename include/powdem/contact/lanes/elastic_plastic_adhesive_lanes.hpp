@@ -6,8 +6,8 @@
 ///
 /// - plastic loading past h0 (states plastic and unloading): N = 6 pi c2 Sigma r h, a = sqrt(2 c2 r h);
 /// - elastic unloading above the snap (state unloading, x = a / a0 >= 1/2 and above the history's
-///   detachment ratio): Eq. 9-11 at the recovered indentation h0 - h, with std::acos of
-///   s = h_u / h_u(0) lane by lane (the one scalar call) and every square root and division in SIMD.
+///   detachment ratio): Eq. 9-11 at the recovered indentation h0 - h, with the arc cosine of
+///   s = h_u / h_u(0) (detail::arc_cosine) and every square root and division in SIMD.
 ///
 /// Everything else (first contact and Hertz, the first yield, the onset of unloading with its c
 /// and snap bound, the snap itself, x < 1/2 where the crown's series is summed, detached and
@@ -22,6 +22,7 @@
 #include <numbers>
 
 #include "powdem/contact/contact_history.hpp"
+#include "powdem/contact/detail/arc_cosine.hpp"
 #include "powdem/contact/detail/circular_segment.hpp"
 #include "powdem/contact/elastic_plastic_adhesive.hpp"
 #include "powdem/contact/lanes/contact_lanes.hpp"
@@ -44,16 +45,16 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         constexpr int w = ContactLanes<T>::width;
         constexpr T pi = std::numbers::pi_v<T>;
         using Column = LaneColumn<T>;
-        // The lanes of each branch as lists, so that no pass branches on a contact's state (the
-        // states of neighbouring contacts do not predict each other).
-        std::array<int, w + 8> loading, unloading, by_contact;  // lane_compress's room
+        // The lanes of each branch as flags and lists, so that no pass branches on a contact's
+        // state (the states of neighbouring contacts do not predict each other).
+        std::array<int, w + 8> loading, by_contact;  // lane_compress's room
         // Lanes off the fast branches keep harmless values (their results are not used).
         Column h0, detach, radius, modulus, yield, adhesion_work;
         Column evaluated, loading_flag, unloading_flag, by_contact_flag;  // 1 or 0 per lane
         std::array<NormalState, w> state;
 
         // 1. The branch of each lane, from its history and overlap: a plain gather of the history,
-        // then the flags of all lanes at once, then the lists without branches (lane_compress:
+        // then the flags of all lanes at once, then the loading list without branches (lane_compress:
         // loading and unloading alternate from step to step in a compact, and branches on them
         // mispredict). The pair's properties are the engine's columns (evaluate() takes few lanes,
         // and calls pair(k)).
@@ -68,6 +69,7 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
             state[k] = NormalState::separated;
         }
         const T range = law.interaction_range(PairProperties<T>{});  // the same for every pair (0)
+        const T c2 = law.loading().similarity_constant();
         for (int k = 0; k < w; ++k) {
             const T h = c.overlap[k];
             // pair_needs_evaluation: in range, or a history that is active (in_contact(state)).
@@ -87,15 +89,11 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
             yield[k] = lane_select(needed, c.yield_stress[k], T(0));
             adhesion_work[k] = lane_select(needed, c.work_of_adhesion[k], T(0));
         }
-        for (int k = 0; k < w; ++k) by_contact_flag[k] = evaluated[k] - loading_flag[k] - unloading_flag[k];
         const int n_loading = lane_compress<T>(loading_flag, loading);
-        int n_unloading = lane_compress<T>(unloading_flag, unloading);
-        int n_by_contact = lane_compress<T>(by_contact_flag, by_contact);
 
         // 2. All lanes: the plastic contact radius, of h on the loading lanes and of h0 (a0 of the
         // branch) on the others (one square root for both: a lane needs only one), then x and s
         // of Eq. 9-10.
-        const T c2 = law.loading().similarity_constant();
         Column a0, x, s, ratio;  // ratio: h_u / h_u(0), unclamped
         for (int k = 0; k < w; ++k) {
             // plastic_contact_radius(h)^2 or plastic_contact_radius(h0)^2, in its order of operations
@@ -104,8 +102,8 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         sqrt_lanes<T>(a0);
         const Column& loading_radius = a0;  // on the loading lanes
         for (int k = 0; k < w; ++k) {
-            const T full_recovery = T(2) * (T(3) * yield[k]) * a0[k] / modulus[k];
-            ratio[k] = (h0[k] - c.overlap[k]) / full_recovery;
+            // ElasticUnloading::recovery_fraction(h0 - h): h_u E / (2 p0 a0)
+            ratio[k] = (h0[k] - c.overlap[k]) * modulus[k] / (T(2) * (T(3) * yield[k]) * a0[k]);
             x[k] = (T(1) - ratio[k]) * (T(1) + ratio[k]);
             s[k] = std::clamp(ratio[k], T(0), T(1));
         }
@@ -113,46 +111,35 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         for (int k = 0; k < w; ++k) x[k] = lane_select(ratio[k] <= T(0), T(1), lane_select(ratio[k] >= T(1), T(0), x[k]));
 
         // 3. The unloading lanes near the snap, or below x = 1/2 where the crown's series is summed,
-        // go to evaluate(); the rest get asin(x) = acos(s), the one scalar function.
-        Column arc, fast_unloading, fast_loading;
-        arc.fill(T(0));
-        fast_unloading.fill(T(0));
-        fast_loading.fill(T(0));
-        int kept = 0;
-        for (int i = 0; i < n_unloading; ++i) {
-            const int k = unloading[i];
-            if (x[k] <= detach[k] || x[k] < detail::circular_segment_series_limit<T>) {
-                by_contact[n_by_contact++] = k;
-            } else {
-                unloading[kept++] = k;
-            }
+        // go to evaluate() with the lanes on no fast branch; all lanes get asin(x) = acos(s)
+        // (detail::arc_cosine, in two passes around the square root), used only on the rest.
+        Column arc, fast_unloading;  // fast_unloading: 1 or 0 per lane
+        for (int k = 0; k < w; ++k) {
+            const bool near_snap = (x[k] <= detach[k]) | (x[k] < detail::circular_segment_series_limit<T>);
+            fast_unloading[k] = lane_select(!near_snap, unloading_flag[k], T(0));
+            by_contact_flag[k] = evaluated[k] - loading_flag[k] - fast_unloading[k];
         }
-        n_unloading = kept;
-        for (int i = 0; i < n_unloading; ++i) {
-            const int k = unloading[i];
-            arc[k] = std::acos(s[k]);
-            fast_unloading[k] = T(1);
-        }
-        for (int i = 0; i < n_loading; ++i) fast_loading[loading[i]] = T(1);
+        const int n_by_contact = lane_compress<T>(by_contact_flag, by_contact);
+        for (int k = 0; k < w; ++k) arc[k] = detail::arc_cosine_reduced(s[k]);
+        sqrt_lanes<T>(arc);
+        for (int k = 0; k < w; ++k) arc[k] = detail::arc_cosine_from_root(s[k], arc[k]);
 
         // 4. All lanes: the plastic load, and Eq. 11 (its adhesive term only with adhesion).
-        Column unloading_force, adhesion_root, a, root_a;
+        Column unloading_force, a, adhesion_root;  // adhesion_root: sqrt(2 pi w E a)
         for (int k = 0; k < w; ++k) {
-            adhesion_root[k] = T(2) * detail::pi_v<T> * adhesion_work[k] * modulus[k];
             a[k] = x[k] * a0[k];
             unloading_force[k] = T(2) * (T(3) * yield[k]) * a0[k] * a0[k] * (arc[k] - x[k] * s[k]);
         }
         if constexpr (Adhesion != AdhesionModel::none) {
-            root_a = a;
+            for (int k = 0; k < w; ++k) adhesion_root[k] = T(2) * detail::pi_v<T> * adhesion_work[k] * modulus[k] * a[k];
             sqrt_lanes<T>(adhesion_root);
-            sqrt_lanes<T>(root_a);
-            for (int k = 0; k < w; ++k) unloading_force[k] = unloading_force[k] + -T(2) * adhesion_root[k] * a[k] * root_a[k];
+            for (int k = 0; k < w; ++k) unloading_force[k] = unloading_force[k] + -T(2) * adhesion_root[k] * a[k];
         }
 
         // 5. All lanes: the fast branches' results; the loading lanes' history; evaluate() for the rest.
         for (int k = 0; k < w; ++k) {
             const T plastic_force = T(6) * pi * c2 * yield[k] * radius[k] * c.overlap[k];
-            const bool on_loading = fast_loading[k] > T(0), on_unloading = fast_unloading[k] > T(0);
+            const bool on_loading = loading_flag[k] > T(0), on_unloading = fast_unloading[k] > T(0);
             c.normal_force[k] = lane_select(on_loading, plastic_force, lane_select(on_unloading, unloading_force[k], T(0)));
             c.contact_radius[k] = lane_select(on_loading, loading_radius[k], lane_select(on_unloading, a[k], T(0)));
             c.touching[k] = lane_select(on_loading || on_unloading, T(1), T(0));
