@@ -376,6 +376,74 @@ TEMPLATE_TEST_CASE("ElasticPlasticAdhesive lanes give evaluate() to the bit: pla
     CHECK(nan_lanes == 1);
 }
 
+// The onset of unloading starts its branch in the kernel (begin_unloading_branch), then unloads in
+// lanes. With strong adhesion the snap bound (9 (pi - 2) c / 4)^(1/3) lies above x = 1/2, so a
+// plastic contact that falls below the bound in one step must still go to evaluate(), which
+// settles the exact snap: the lanes must use the bound the onset just set, not the history's old
+// ratio.
+TEST_CASE("ElasticPlasticAdhesive lanes give evaluate() to the bit when an onset of unloading falls "
+          "below the snap bound in one step", "[contact][lanes]") {
+    using Law = ElasticPlasticAdhesive<double>;
+    const Law law;
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    std::vector<PairProperties<double>> pairs;
+    std::vector<Law::history_type> lane(width), scalar(width);
+    std::vector<double> peak, bound, target;
+    for (int k = 0; k < width; ++k) {
+        PairProperties<double> p = pair_of(rng);
+        peak.push_back(p.effective_radius * (0.03 + 0.05 * uniform(rng)));  // past the yield indentation
+        Law::history_type plastic;
+        plastic.max_indentation = peak[k];
+        const double a0 = law.plastic_contact_radius(p, plastic);
+        // w for a c between 0.06 and 0.5 (Eq. 6 is linear in w): bounds from 0.54 to 1
+        const double c_target = 0.06 + 0.44 * uniform(rng);
+        p.work_of_adhesion = c_target / adhesion_parameter(1.0, p.effective_modulus, p.contact_pressure(), a0);
+        pairs.push_back(p);
+        bound.push_back(std::cbrt(9.0 * (std::numbers::pi - 2.0) / 4.0 * c_target));
+    }
+    int between = 0;  // onsets that land between x = 1/2 and the bound
+    for (int step = 0; step < 2; ++step) {
+        Lanes c;
+        c.size = width;
+        for (int k = 0; k < width; ++k) {
+            double overlap = peak[k];  // step 0: plastic loading to h0
+            if (step == 1) {
+                // x from 0.4 to a little above the bound: h = h0 - h_u(0) sqrt(1 - x^2)
+                const double x = std::min(0.4 + (bound[k] + 0.1 - 0.4) * uniform(rng), 1.0);
+                const Law::history_type& h = scalar[k];
+                const double a0 = law.plastic_contact_radius(pairs[k], h);
+                const double full_recovery = 2.0 * pairs[k].contact_pressure() * a0 / pairs[k].effective_modulus;
+                overlap = h.max_indentation - full_recovery * std::sqrt((1.0 - x) * (1.0 + x));
+                between += x >= 0.5 && x <= bound[k];
+            }
+            c.overlap[k] = overlap;
+            c.set_pair(k, pairs[k]);
+        }
+        lane_kernel<Law>::evaluate(
+            law, c, [&](int k) -> Law::history_type& { return lane[static_cast<std::size_t>(k)]; },
+            [&](int k) { return pairs[static_cast<std::size_t>(k)]; });
+        for (int k = 0; k < width; ++k) {
+            INFO("step " << step << ", lane " << k << ", h = " << c.overlap[k]);
+            auto& h = scalar[k];
+            const NormalState before = h.state;
+            const NormalResponse<double> r = law.evaluate(c.overlap[k], pairs[k], h);
+            if (step == 0) REQUIRE(h.state == NormalState::plastic);
+            if (step == 1) REQUIRE(before == NormalState::plastic);
+            REQUIRE(c.normal_force[k] == r.force);
+            REQUIRE(c.contact_radius[k] == r.contact_radius);
+            REQUIRE((c.touching[k] > 0) == in_contact(r.state));
+            REQUIRE(lane[k].state == h.state);
+            REQUIRE(lane[k].adhesion_parameter == h.adhesion_parameter);
+            REQUIRE(lane[k].detach_radius_ratio == h.detach_radius_ratio);
+            REQUIRE(lane[k].touch_indentation == h.touch_indentation);
+            REQUIRE(lane[k].detachment_exact == h.detachment_exact);
+        }
+    }
+    INFO("onsets between x = 1/2 and the bound: " << between);
+    CHECK(between >= 10);
+}
+
 TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", "[contact][lanes]") {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     CHECK(lane_select(true, -0.0, 1.0) == 0.0);

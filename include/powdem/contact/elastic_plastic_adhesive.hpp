@@ -262,6 +262,15 @@ public:
         begin_unloading(unloading_of(pair, history, adhesive), history);
     }
 
+    /// Starts the unloading branch of a plastic contact (state `plastic`) as evaluate() does at its
+    /// first overlap below h0: state `unloading`, c (Eq. 6), where the branch detaches (the Eq. 13
+    /// bound in the paper's model) and where it touches again. The lane kernel
+    /// (lanes/elastic_plastic_adhesive_lanes.hpp) starts its branches with it, then unloads them in
+    /// lanes; evaluate() on the history it leaves gives the bits of evaluate() from `plastic`.
+    void begin_unloading_branch(const PairProperties<T>& pair, history_type& history) const noexcept {
+        begin_unloading(unloading_of(pair, history, adhesive), history);
+    }
+
     /// The law's hook for a change of the pair's properties mid-run (Simulation::replace_species):
     /// an unloading branch is restarted with the new properties (restart_unloading_branch); every
     /// other state reads the pair at its next call anyway.

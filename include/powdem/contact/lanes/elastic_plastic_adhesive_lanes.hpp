@@ -7,10 +7,11 @@
 /// - plastic loading past h0 (states plastic and unloading): N = 6 pi c2 Sigma r h, a = sqrt(2 c2 r h);
 /// - elastic unloading above the snap (state unloading, x = a / a0 >= 1/2 and above the history's
 ///   detachment ratio): Eq. 9-11 at the recovered indentation h0 - h, with the arc cosine of
-///   s = h_u / h_u(0) (detail::arc_cosine) and every square root and division in SIMD.
+///   s = h_u / h_u(0) (detail::arc_cosine) and every square root and division in SIMD. A plastic
+///   contact whose overlap falls below h0 first starts its branch, one by one through the law's
+///   begin_unloading_branch (c and the snap bound), then unloads in lanes.
 ///
-/// Everything else (first contact and Hertz, the first yield, the onset of unloading with its c
-/// and snap bound, the snap itself, x < 1/2 where the crown's series is summed, detached and
+/// Everything else (first contact and Hertz, the first yield, the snap itself, x < 1/2 where the crown's series is summed, detached and
 /// re-formed contacts, a NaN overlap) is left to evaluate(). The lanes use the formulas of
 /// elastic_plastic_adhesive.hpp, mesarovic_johnson.hpp and plastic_similarity.hpp term by term, in
 /// their order, so the same bits as evaluate() (tests/contact/test_contact_lanes.cpp checks
@@ -47,10 +48,10 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
         using Column = LaneColumn<T>;
         // The lanes of each branch as flags and lists, so that no pass branches on a contact's
         // state (the states of neighbouring contacts do not predict each other).
-        std::array<int, w + 8> loading, by_contact;  // lane_compress's room
+        std::array<int, w + 8> loading, onset, by_contact;  // lane_compress's room
         // Lanes off the fast branches keep harmless values (their results are not used).
         Column h0, detach, radius, modulus, yield, adhesion_work;
-        Column evaluated, loading_flag, unloading_flag, by_contact_flag;  // 1 or 0 per lane
+        Column evaluated, loading_flag, onset_flag, unloading_flag, by_contact_flag;  // 1 or 0 per lane
         std::array<NormalState, w> state;
 
         // 1. The branch of each lane, from its history and overlap: a plain gather of the history,
@@ -79,9 +80,11 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
             const bool nan = h != h;  // evaluate() lets it poison the force
             const bool is_loading = needed & !nan & on_branch & (h >= h0[k]);
             const bool is_unloading = needed & !nan & !is_loading & (state[k] == NormalState::unloading);
+            const bool is_onset = needed & !nan & !is_loading & (state[k] == NormalState::plastic);  // h < h0
             evaluated[k] = lane_select(needed, T(1), T(0));
             loading_flag[k] = lane_select(is_loading, T(1), T(0));
-            unloading_flag[k] = lane_select(is_unloading, T(1), T(0));
+            unloading_flag[k] = lane_select(is_unloading | is_onset, T(1), T(0));
+            onset_flag[k] = lane_select(is_onset, T(1), T(0));
             h0[k] = lane_select(needed, h0[k], T(0));
             detach[k] = lane_select(needed, detach[k], T(0));
             radius[k] = lane_select(needed, c.effective_radius[k], T(1));
@@ -90,6 +93,16 @@ struct lane_kernel<ElasticPlasticAdhesive<T, Adhesion>> {
             adhesion_work[k] = lane_select(needed, c.work_of_adhesion[k], T(0));
         }
         const int n_loading = lane_compress<T>(loading_flag, loading);
+        const int n_onset = lane_compress<T>(onset_flag, onset);
+
+        // The onsets of unloading (2.4 % of a compact's pairs per step) start their branch one by
+        // one, through the law's own code; from here on they are unloading lanes.
+        for (int i = 0; i < n_onset; ++i) {
+            const int k = onset[i];
+            auto& hist = history(k);
+            law.begin_unloading_branch(pair(k), hist);
+            detach[k] = hist.detach_radius_ratio;
+        }
 
         // 2. All lanes: the plastic contact radius, of h on the loading lanes and of h0 (a0 of the
         // branch) on the others (one square root for both: a lane needs only one), then x and s
