@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Fits the polynomial of powdem's arc cosine (include/powdem/contact/detail/arc_cosine.hpp).
 
-acos is reduced to asin(t) on t in [0, 1/2] (docs/theory.md, "The crown's arc cosine in lanes"),
+acos is reduced to asin(t) on t in [0, 1/2] (docs/theory.md section 3, "The crown's arc cosine"),
 and asin(t) = t + t z P(z) with z = t^2 in [0, 1/4], where
 
     P(z) = (asin(sqrt z) - sqrt z) / z^(3/2),   P(0) = 1/6.

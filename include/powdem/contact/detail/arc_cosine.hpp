@@ -2,7 +2,8 @@
 /// @file
 /// acos in plain arithmetic, for the crown's arc of the adhesive unloading law: a loop over lanes
 /// of it vectorises (std::acos is a call per contact), and a scalar call runs the same operations,
-/// so evaluate() and the lane kernel keep the same bits (docs/theory.md, "The crown's arc cosine").
+/// so evaluate() and the lane kernel keep the same bits (docs/theory.md section 3, "The crown's
+/// arc cosine").
 ///
 /// The reduction is the classical one: acos(a) = pi/2 - asin(a) for |a| <= 1/2, and
 /// acos(a) = 2 asin(sqrt((1 - a)/2)) above, so asin is needed only on [0, 1/2]. There
