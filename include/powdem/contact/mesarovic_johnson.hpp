@@ -187,13 +187,7 @@ public:
     // Inverse of Eq. 10: x = sqrt(1 - s^2), s = h_u / h_u(0), clamped to [0, 1]; NaN propagates.
     // The factored form (1 - s)(1 + s) avoids rounding s^2 near x = 0 (s -> 1); there the problem
     // itself loses (s/x)^2 of relative precision.
-    [[nodiscard]] T radius_ratio(T recovered) const noexcept {
-        const T s = recovery_fraction(recovered);
-        if (std::isnan(s)) return s;
-        if (s <= T(0)) return T(1);
-        if (s >= T(1)) return T(0);
-        return std::sqrt((T(1) - s) * (T(1) + s));
-    }
+    [[nodiscard]] T radius_ratio(T recovered) const noexcept { return radius_ratio_of_fraction(recovery_fraction(recovered)); }
 
     // First term of Eq. 11: 2 p0 a0^2 [asin x - x sqrt(1-x^2)], the load without adhesion.
     [[nodiscard]] T load_without_adhesion(T x) const noexcept {
@@ -219,8 +213,9 @@ public:
         T load_without_adhesion;
     };
     [[nodiscard]] LoadAtRecovery load_at_recovery(T recovered) const noexcept {
-        const T x = radius_ratio(recovered);
-        const T s = std::clamp(recovery_fraction(recovered), T(0), T(1));
+        const T fraction = recovery_fraction(recovered);
+        const T x = radius_ratio_of_fraction(fraction);
+        const T s = std::clamp(fraction, T(0), T(1));
         return {x, T(2) * p0_ * a0_ * a0_ * detail::circular_segment(x, s)};
     }
 
@@ -251,6 +246,14 @@ public:
     }
 
 private:
+    // x = sqrt(1 - s^2) of the fraction s = h_u / h_u(0), clamped as radius_ratio() describes.
+    [[nodiscard]] static T radius_ratio_of_fraction(T s) noexcept {
+        if (std::isnan(s)) return s;
+        if (s <= T(0)) return T(1);
+        if (s >= T(1)) return T(0);
+        return std::sqrt((T(1) - s) * (T(1) + s));
+    }
+
     T p0_, a0_, e_, w_;
 };
 

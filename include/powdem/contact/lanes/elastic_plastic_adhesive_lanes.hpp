@@ -11,11 +11,12 @@
 ///   contact whose overlap falls below h0 first starts its branch, one by one through the law's
 ///   begin_unloading_branch (c and the snap bound), then unloads in lanes.
 ///
-/// Everything else (first contact and Hertz, the first yield, the snap itself, x < 1/2 where the crown's series is summed, detached and
-/// re-formed contacts, a NaN overlap) is left to evaluate(). The lanes use the formulas of
-/// elastic_plastic_adhesive.hpp, mesarovic_johnson.hpp and plastic_similarity.hpp term by term, in
-/// their order, so the same bits as evaluate() (tests/contact/test_contact_lanes.cpp checks
-/// forces, radii and histories to the bit over random loading and unloading).
+/// Everything else (first contact and Hertz, the first yield, the snap itself, x < 1/2 where the
+/// crown's series is summed, detached and re-formed contacts, a NaN overlap) is left to
+/// evaluate(). The lanes use the formulas of elastic_plastic_adhesive.hpp, mesarovic_johnson.hpp
+/// and plastic_similarity.hpp term by term, in their order, so the same bits as evaluate()
+/// (tests/contact/test_contact_lanes.cpp checks forces, radii and histories to the bit over random
+/// loading and unloading).
 
 #include <algorithm>
 #include <array>
