@@ -12,9 +12,12 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "powdem/contact/lanes/contact_lanes.hpp"
@@ -451,10 +454,37 @@ TEST_CASE("lane_select picks a or b to the bit, NaN and signed zeros included", 
     CHECK(std::isnan(lane_select(false, 1.0, nan)));
     CHECK(lane_select(false, nan, 2.5) == 2.5);
     CHECK(lane_select(true, 1.5f, 3.0f) == 1.5f);
-    Lanes::Column roots;
-    for (int k = 0; k < width; ++k) roots[k] = k * 0.37;
-    sqrt_lanes<double>(roots);
-    for (int k = 0; k < width; ++k) CHECK(roots[k] == std::sqrt(k * 0.37));  // correctly rounded, as std::sqrt
+}
+
+TEMPLATE_TEST_CASE("sqrt_lanes gives std::sqrt's bits in every lane, special values included", "[contact][lanes]", double,
+                   float) {
+    // The SIMD instruction of the build (AVX-512, AVX, SSE2 or none) against the scalar call: both are
+    // IEEE's correctly rounded square root, so they must agree to the bit, over magnitudes from the
+    // subnormals to the largest and through zeros, infinity and the NaN of a negative.
+    using L = std::numeric_limits<TestType>;
+    using Bits = std::conditional_t<sizeof(TestType) == 8, std::uint64_t, std::uint32_t>;
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<TestType> mantissa(TestType(1), TestType(2));
+    std::uniform_int_distribution<int> exponent(L::min_exponent - L::digits, L::max_exponent - 1);
+    const std::array<TestType, 8> special{TestType(0), -TestType(0), L::infinity(), -TestType(1), L::denorm_min(), L::min(),
+                                          L::max(), L::quiet_NaN()};
+    for (int trial = 0; trial < 50; ++trial) {
+        LaneColumn<TestType> in;
+        for (int k = 0; k < lane_width; ++k) in[k] = std::ldexp(mantissa(rng), exponent(rng));
+        if (trial == 0)
+            for (std::size_t i = 0; i < special.size(); ++i) in[5 * i + 3] = special[i];  // spread over the vectors
+        LaneColumn<TestType> out = in;
+        sqrt_lanes<TestType>(out);
+        for (int k = 0; k < lane_width; ++k) {
+            const TestType expected = std::sqrt(in[k]);
+            INFO("lane " << k << ", x = " << in[k]);
+            if (std::isnan(expected)) {
+                CHECK(std::isnan(out[k]));
+            } else {
+                CHECK(std::bit_cast<Bits>(out[k]) == std::bit_cast<Bits>(expected));
+            }
+        }
+    }
 }
 
 TEMPLATE_TEST_CASE("lane_compress lists the flagged lanes in order, none to all", "[contact][lanes]", double, float) {

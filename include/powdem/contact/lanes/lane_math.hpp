@@ -31,13 +31,31 @@ template <class T>
 concept LaneScalar = std::same_as<T, float> || std::same_as<T, double>;
 
 /// Square roots of all lanes, in place, correctly rounded as std::sqrt: the SIMD instruction of
-/// the vectors the build targets. (A loop of std::sqrt is not vectorised by g++ without
+/// the widest vectors the build targets. (A loop of std::sqrt is not vectorised by g++ without
 /// -fno-math-errno, and Eigen's array sqrt uses an approximation under EIGEN_FAST_MATH for AVX-512.)
 template <Real T>
 void sqrt_lanes(LaneColumn<T>& column) noexcept {
     T* x = column.data();
     constexpr int w = lane_width;
-#if defined(__AVX__)  // also under AVX-512: the 256-bit form avoids a GCC 12 -Wuninitialized false positive in avx512fintrin.h
+#if defined(__AVX512F__)
+    // 512 bits: the square root unit takes as long for eight doubles as for four (2.1 ns per
+    // instruction either way on the AMD EPYC of docs/performance.md), so this halves the time the
+    // lanes spend in it. The masked form with the input as its pass-through: _mm512_sqrt_pd's
+    // undefined pass-through trips a GCC 12 -Wuninitialized false positive in avx512fintrin.h.
+    if constexpr (std::same_as<T, double>) {
+        for (int k = 0; k < w; k += 8) {
+            const __m512d v = _mm512_loadu_pd(x + k);
+            _mm512_storeu_pd(x + k, _mm512_mask_sqrt_pd(v, __mmask8(0xFF), v));
+        }
+        return;
+    } else if constexpr (std::same_as<T, float>) {
+        for (int k = 0; k < w; k += 16) {
+            const __m512 v = _mm512_loadu_ps(x + k);
+            _mm512_storeu_ps(x + k, _mm512_mask_sqrt_ps(v, __mmask16(0xFFFF), v));
+        }
+        return;
+    }
+#elif defined(__AVX__)
     if constexpr (std::same_as<T, double>) {
         for (int k = 0; k < w; k += 4) _mm256_storeu_pd(x + k, _mm256_sqrt_pd(_mm256_loadu_pd(x + k)));
         return;
