@@ -26,6 +26,7 @@
 #include <benchmark/benchmark.h>
 
 #include "powdem/contact/lanes/contact_lanes.hpp"
+#include "powdem/contact/lanes/lane_math.hpp"
 #include "powdem/contact/contact_model.hpp"
 #include "powdem/contact/coulomb_friction.hpp"
 #include "powdem/contact/elastic_plastic_adhesive.hpp"
@@ -444,5 +445,43 @@ void BM_HertzCoulomb_lanes(benchmark::State& state) {
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n_samples));
 }
 BENCHMARK(BM_HertzCoulomb_lanes);
+
+// The lane kernels' square root (lanes/lane_math.hpp) over one block, against a loop of std::sqrt,
+// which g++ does not vectorise without -fno-math-errno. Time per lane: the root's throughput,
+// what a kernel pays for each of its square-root passes.
+const LaneColumn<T>& root_inputs() {
+    static_assert(n_samples == std::size_t(lane_width), "one block of samples");
+    static const LaneColumn<T> column = [] {
+        LaneColumn<T> c{};
+        const auto values = spread(T(1e-9), T(1e-3));
+        for (std::size_t k = 0; k < n_samples; ++k) c[k] = values[k];
+        return c;
+    }();
+    return column;
+}
+
+void BM_sqrt_lanes(benchmark::State& state) {
+    state.SetLabel("sqrt_lanes, one block of 64 lanes, per lane");
+    for (auto _ : state) {
+        auto column = root_inputs();
+        benchmark::DoNotOptimize(column);
+        sqrt_lanes<T>(column);
+        benchmark::DoNotOptimize(column);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lane_width));
+}
+BENCHMARK(BM_sqrt_lanes);
+
+void BM_sqrt_loop(benchmark::State& state) {
+    state.SetLabel("std::sqrt lane by lane over one block, per lane");
+    for (auto _ : state) {
+        auto column = root_inputs();
+        benchmark::DoNotOptimize(column);
+        for (auto& value : column) value = std::sqrt(value);
+        benchmark::DoNotOptimize(column);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lane_width));
+}
+BENCHMARK(BM_sqrt_loop);
 
 }  // namespace
