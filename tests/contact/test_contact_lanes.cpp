@@ -140,7 +140,11 @@ TEST_CASE("Hertz lanes give evaluate() of every lane to the bit", "[contact][lan
     }
 }
 
-TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension and resets", "[contact][lanes]") {
+namespace {
+
+// sticking_only: every lane stays under its bound (tiny increments, compressive loads of at least
+// half the scale), so each step's block takes the kernel's path without the sliding arithmetic.
+void check_coulomb_lanes(bool sticking_only) {
     for (const TensileSliding rule : {TensileSliding::absolute_load, TensileSliding::free}) {
         const CoulombFriction<double> law(0.3, 0.8, rule);
         std::mt19937_64 rng(rule == TensileSliding::free ? 5 : 7);
@@ -163,11 +167,12 @@ TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension an
                 // The normal turns a little every step (the spring is rotated into the new plane).
                 normals[k] = (normals[k] + 0.05 * unit(rng)).normalized();
                 const double a = k % 11 == 3 ? 0.0 : 2e-6 * (0.5 + uniform(rng));  // a = 0: no resistance
-                const double n = (k % 4 == 0 ? -0.3 : 1.0) * 1e-2 * uniform(rng);  // some adhesive (tensile) loads
+                const double n = sticking_only ? 1e-2 * (0.5 + uniform(rng))
+                                               : (k % 4 == 0 ? -0.3 : 1.0) * 1e-2 * uniform(rng);  // some adhesive (tensile) loads
                 const bool touching = !(k % 13 == 5 && step % 7 == 6);              // occasional loss of contact
                 normal[k] = {n, a, touching ? NormalState::unloading : NormalState::detached};
                 // Increments from sticking (tiny) to sliding (large) scales.
-                increment[k] = (k % 3 == 0 ? 1e-7 : 1e-10) * unit(rng);
+                increment[k] = (sticking_only ? 1e-12 : k % 3 == 0 ? 1e-7 : 1e-10) * unit(rng);
                 set_kinematics(c, k, normals[k], increment[k]);
                 c.normal_force[k] = n;
                 c.contact_radius[k] = a;
@@ -206,15 +211,29 @@ TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension an
                      << sticking << ", resets " << resets << ", tensile " << tensile << "; worst force error "
                      << worst_force << ", spring " << worst_spring);
         // Every branch was visited many times, or the agreement would prove little.
-        REQUIRE(sliding > 100);
+        if (sticking_only) {
+            REQUIRE(sliding == 0);  // no lane of any step slid: every block took the sticking path
+        } else {
+            REQUIRE(sliding > 100);
+            REQUIRE(tensile > 100);
+        }
         REQUIRE(sticking > 100);
         REQUIRE(resets > 40);
-        REQUIRE(tensile > 100);
         // One arithmetic for both (detail/coulomb_step.hpp), and the project builds without FMA
         // contraction (-ffp-contract=off with POWDEM_ARCH): equal to the bit.
         CHECK(worst_force == 0.0);
         CHECK(worst_spring == 0.0);
     }
+}
+
+}  // namespace
+
+TEST_CASE("Coulomb lanes follow evaluate() through sticking, sliding, tension and resets", "[contact][lanes]") {
+    check_coulomb_lanes(false);
+}
+
+TEST_CASE("Coulomb lanes follow evaluate() in blocks where no lane slides, resets included", "[contact][lanes]") {
+    check_coulomb_lanes(true);
 }
 
 // The paper's law through its kernel; the displacement-consistent variant, which has none, lane by

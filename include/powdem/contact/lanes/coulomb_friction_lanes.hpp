@@ -47,12 +47,30 @@ struct lane_kernel<CoulombFriction<T>> {
         }
         sqrt_lanes<T>(factor);  // sqrt(1) = 1 exactly: as evaluate, which skips it there
         Column magnitude2, k_t, fx, fy, fz, limit;
+        int sliding_lanes = 0;  // any held contact over its bound: most blocks of a settled packing have none
         for (int k = 0; k < w; ++k) {
             k_t[k] = step::sticking_stiffness(ratio[k], c.effective_modulus[k], c.contact_radius[k]);
             limit[k] = step::sliding_limit(mu[k], absolute, c.normal_force[k], step::BitSelect{});
             magnitude2[k] = step::load_spring(sx[k], sy[k], sz[k], factor[k], c.normal_x[k], c.normal_y[k], c.normal_z[k],
                                               c.increment_x[k], c.increment_y[k], c.increment_z[k], k_t[k], fx[k], fy[k],
                                               fz[k]);
+            const bool held = step::is_held(c.touching[k] > T(0), c.contact_radius[k]);
+            sliding_lanes |= static_cast<int>((k < c.size) & held & step::is_sliding(magnitude2[k], limit[k]));
+        }
+        if (sliding_lanes == 0) {
+            // No lane slides: the springs and forces of the sticking branch, the values the loop
+            // below would pick, without its square root and four divisions per lane.
+            for (int k = 0; k < w; ++k) {
+                const bool held = step::is_held(c.touching[k] > T(0), c.contact_radius[k]);
+                sx[k] = lane_select(held, sx[k], T(0));
+                sy[k] = lane_select(held, sy[k], T(0));
+                sz[k] = lane_select(held, sz[k], T(0));
+                c.tangential_x[k] = lane_select(held, fx[k], T(0));
+                c.tangential_y[k] = lane_select(held, fy[k], T(0));
+                c.tangential_z[k] = lane_select(held, fz[k], T(0));
+            }
+            store_springs(c, history, sx, sy, sz);
+            return;
         }
         Column root = magnitude2;
         sqrt_lanes<T>(root);
@@ -69,6 +87,13 @@ struct lane_kernel<CoulombFriction<T>> {
             c.tangential_y[k] = lane_select(held, lane_select(sliding, gy, fy[k]), T(0));
             c.tangential_z[k] = lane_select(held, lane_select(sliding, gz, fz[k]), T(0));
         }
+        store_springs(c, history, sx, sy, sz);
+    }
+
+private:
+    template <class HistoryOf, class Column>
+    static void store_springs(const ContactLanes<T>& c, HistoryOf& history, const Column& sx, const Column& sy,
+                              const Column& sz) noexcept {
         for (int k = 0; k < c.size; ++k) {
             auto& e = history(k).elongation;
             e[0] = sx[k];
