@@ -167,8 +167,8 @@ void check_coulomb_lanes(bool sticking_only) {
                 // The normal turns a little every step (the spring is rotated into the new plane).
                 normals[k] = (normals[k] + 0.05 * unit(rng)).normalized();
                 const double a = k % 11 == 3 ? 0.0 : 2e-6 * (0.5 + uniform(rng));  // a = 0: no resistance
-                const double n = sticking_only ? 1e-2 * (0.5 + uniform(rng))
-                                               : (k % 4 == 0 ? -0.3 : 1.0) * 1e-2 * uniform(rng);  // some adhesive (tensile) loads
+                // Some adhesive (tensile) loads, unless every lane must stick.
+                const double n = sticking_only ? 1e-2 * (0.5 + uniform(rng)) : (k % 4 == 0 ? -0.3 : 1.0) * 1e-2 * uniform(rng);
                 const bool touching = !(k % 13 == 5 && step % 7 == 6);              // occasional loss of contact
                 normal[k] = {n, a, touching ? NormalState::unloading : NormalState::detached};
                 // Increments from sticking (tiny) to sliding (large) scales.
