@@ -249,7 +249,6 @@ private:
             for (std::size_t start = begin; start < end; start += lane_width) {
                 const int n = static_cast<int>(std::min<std::size_t>(lane_width, end - start));
                 s.law.size = n;
-                prefetch_histories(in.store, std::min(pairs, start + lane_width), std::min(pairs, start + 2 * lane_width));
                 gather_lanes(in, s, spin, shifts, start, n);
                 lane_normals(s);
                 if constexpr (Rotations && Model::has_tangential) lane_add_spin(s, spin, in.spin_arm_overlap_share);
@@ -321,18 +320,6 @@ private:
                 }
             }
             pair_blocks_[b] = block;
-        }
-    }
-
-    // The histories of entries [begin, end), the next lane's, into the cache while this lane runs:
-    // the laws read them in a loop of loads that otherwise waits on each line (the adhesive law's
-    // 64-byte histories, 1.1 MB at N = 4000, do not stay in L2 between steps).
-    static void prefetch_histories(const ContactStore<history_type>& store, std::size_t begin, std::size_t end) noexcept {
-        if constexpr (!std::is_empty_v<history_type>) {
-            if (begin >= end) return;
-            const char* first = reinterpret_cast<const char*>(&store[begin]);
-            const char* last = reinterpret_cast<const char*>(&store[end - 1]) + sizeof(history_type);
-            for (const char* line = first; line < last; line += 64) __builtin_prefetch(line);
         }
     }
 
