@@ -24,4 +24,9 @@ if(POWDEM_BUILD_TESTS OR BUILD_TESTING)
                    --cache-dir "" --checkpoint-cost "${_cost_dir}")
   set_tests_properties(powdem_scene_bench_checkpoint_cost PROPERTIES LABELS example TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "# checkpoint: B/particle")
+  # The packing cache: a hit gives the bits of a miss, and its key holds the law's hash.
+  add_test(NAME powdem_scene_bench_cache_roundtrip
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:powdem_scene_bench>
+                   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/cache-roundtrip -P ${CMAKE_CURRENT_SOURCE_DIR}/cache_roundtrip.cmake)
+  set_tests_properties(powdem_scene_bench_cache_roundtrip PROPERTIES LABELS example TIMEOUT 300)
 endif()

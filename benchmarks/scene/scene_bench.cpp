@@ -39,7 +39,7 @@
 // Preparation (not timed): random sequential addition at D = 0.35 (seeded), compaction at
 // 1e4 1/s while a loose gas (to 0.50), then 1e3 1/s to D, then 2000 settling steps at the slow
 // rate. The prepared state is cached as a powdem checkpoint in --cache-dir (keyed by law, N, D,
-// seed), so a matrix of runs compacts each packing once.
+// seed and a hash of the normal law's arithmetic), so a matrix of runs compacts each packing once.
 //
 // Reported: microseconds per particle-step and nanoseconds per contact-step (wall time of the S
 // timed steps only), coordination Z and mean (Love-Weber) pressure at the end, threads,
@@ -52,6 +52,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -94,7 +96,10 @@ constexpr T friction = 0.1;
 constexpr T slow_rate = -5.0;     // 1/s, the peers' erate
 constexpr T damping = 0.7;        // Cundall local damping, compaction and timed steps alike
 constexpr int settle_steps = 2000;
-constexpr int cache_format = 1;   // bump when the preparation changes
+// Bump when the preparation's bits change outside the normal law (the law's own are in the key:
+// law_probe). 2: the adhesive packings of format 1 were prepared before the law's arc cosine
+// changed its bits (2026-12-24), and were still served after it.
+constexpr int cache_format = 2;
 
 struct Options {
     std::size_t particles = 4000;
@@ -167,10 +172,39 @@ std::unique_ptr<Sim<Model>> make_sim(const Options& o, const PeriodicCell<T>& ce
     }
 }
 
+// The bits of the model's normal law over a load, unload and reload cycle of the scene's pair,
+// hashed (FNV-1a over force and contact radius): part of the cache key, so that a packing compacted
+// under a law whose arithmetic has since changed is prepared again, not served.
+template <class Model>
+std::uint32_t law_probe(const Options& o) {
+    if constexpr (model_tracks_energy<Model>) {
+        return law_probe<typename Model::model_type>(o);
+    } else {
+        const Model model = model_of<Model>(o);
+        const auto& law = model.normal();
+        const PairProperties<T> pair = make_pair_properties(material_of(o.law), radius, radius);
+        typename std::remove_cvref_t<decltype(law)>::history_type history{};
+        std::uint64_t hash = 14695981039346656037ull;
+        const auto mix = [&](T value) {
+            const auto bits = std::bit_cast<std::uint64_t>(value);
+            for (int b = 0; b < 8; ++b) hash = (hash ^ ((bits >> (8 * b)) & 0xFF)) * 1099511628211ull;
+        };
+        for (int step = 0; step <= 60; ++step) {  // to 8 % of the radius (past yield), below the snap, to 10 %
+            const int k = step <= 16 ? step : step <= 36 ? 32 - step : step - 40;
+            const NormalResponse<T> r = law.evaluate(T(k) * T(5e-3) * radius, pair, history);
+            mix(r.force);
+            mix(r.contact_radius);
+        }
+        return static_cast<std::uint32_t>(hash ^ (hash >> 32));
+    }
+}
+
+template <class Model>
 std::filesystem::path cache_path(const Options& o) {
-    char name[128];
-    std::snprintf(name, sizeof name, "scene-v%d-%s%s-n%zu-d%.4f-seed%llu.ckpt", cache_format, o.law.c_str(),
-                  o.energy ? "-energy" : "", o.particles, o.density, static_cast<unsigned long long>(o.seed));
+    char name[160];
+    std::snprintf(name, sizeof name, "scene-v%d-%s%s-n%zu-d%.4f-seed%llu-law%08x.ckpt", cache_format, o.law.c_str(),
+                  o.energy ? "-energy" : "", o.particles, o.density, static_cast<unsigned long long>(o.seed),
+                  static_cast<unsigned>(law_probe<Model>(o)));
     return std::filesystem::path(o.cache_dir) / name;
 }
 
@@ -236,7 +270,7 @@ std::unique_ptr<Sim<Model>> prepare(const Options& o, nlohmann::json& info) {
         info["lammps_data"] = o.lammps_data;
         how = "lammps-data";
     } else if (!o.cache_dir.empty()) {
-        const auto path = cache_path(o);
+        const auto path = cache_path<Model>(o);
         info["cache_file"] = path.string();
         if (std::filesystem::exists(path)) {
             try {
