@@ -53,8 +53,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <chrono>
+#include <cstdint>
 #include <ctime>
 #include <cstdio>
 #include <filesystem>
