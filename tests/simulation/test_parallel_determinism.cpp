@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
@@ -118,6 +120,76 @@ TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simu
     CHECK(std::memcmp(one.stress().data(), two.stress().data(), 9 * sizeof(double)) == 0);
     CHECK(one.contacts_in_touch() == two.contacts_in_touch());
     CHECK(std::memcmp(one.contacts().histories().data(), two.contacts().histories().data(),
+                      one.contacts().histories().size_bytes()) == 0);
+}
+
+// 4000 of them: over 12288 listed pairs (six grains of 2048 entries), so three threads each get
+// at least two grains of the pair loop, and the particle loops eight blocks of 512.
+const Packing<double>& three_chunk_packing() {
+    static const Packing<double> p = powdem_sim_test::loose_packing(4000, 0.35, {0.8e-4, 1.2e-4}, 11);
+    return p;
+}
+
+// The particles whose entries (as first or second particle) lie in `at_least` or more of the
+// chunks the pair loop is cut into (PairForcePass::assign_chunks: contiguous runs of blocks).
+template <class S>
+std::size_t particles_spanning_chunks(const S& sim, std::size_t chunks, std::size_t at_least) {
+    using Pass = PairForcePass<Model, S::rotations>;
+    const auto& list = sim.neighbours();
+    const std::size_t pairs = list.num_pairs();
+    const std::size_t blocks = block_count(pairs, Pass::pair_block);
+    std::vector<std::size_t> chunk_of(pairs);
+    for (std::size_t c = 0; c < chunks; ++c) {
+        const BlockRange r = chunk_blocks(blocks, chunks, c);
+        for (std::size_t p = r.first * Pass::pair_block; p < std::min(pairs, r.last * Pass::pair_block); ++p) chunk_of[p] = c;
+    }
+    std::vector<std::uint32_t> seen(sim.particles().size(), 0u);  // a bit per chunk
+    for (std::size_t i = 0; i + 1 < list.offsets().size(); ++i) {
+        for (std::size_t p = list.offsets()[i]; p < list.offsets()[i + 1]; ++p) {
+            seen[i] |= 1u << chunk_of[p];
+            seen[list.neighbours()[p]] |= 1u << chunk_of[p];
+        }
+    }
+    return static_cast<std::size_t>(std::count_if(seen.begin(), seen.end(), [&](std::uint32_t bits) {
+        return static_cast<std::size_t>(std::popcount(bits)) >= at_least;
+    }));
+}
+
+TEMPLATE_TEST_CASE("Three threads give the bits of one, with particles whose entries lie in all three chunks",
+                   "[simulation][parallel]", Sim, RotatingSim) {
+    if (!parallel_available) WARN("built without OpenMP: both runs are serial, the test only checks the blocked reductions");
+    // In the packing's own order a particle's entries spread over the list: many lie in all three
+    // chunks, so their forces come from their first chunk straight and from two later ones
+    // through the buffer. In cell order few are shared at all.
+    const bool reorder = GENERATE(false, true);
+    TestType one = make<TestType>(1, reorder, three_chunk_packing());
+    TestType three = make<TestType>(3, reorder, three_chunk_packing());
+    REQUIRE(three.threads() == (parallel_available ? 3 : 1));
+    run_scene(one);
+    run_scene(three);
+    REQUIRE(one.step_count() > 200);
+    REQUIRE(one.neighbours().build_count() > 2);
+    REQUIRE(count_state(one, NormalState::unloading) > 100);
+    using Pass = PairForcePass<Model, TestType::rotations>;
+    INFO("pairs " << three.neighbours().num_pairs() << ", particles " << three.particles().size());
+    REQUIRE(Pass::pair_loop_threads(three.threads(), three.neighbours().num_pairs()) == three.threads());
+    REQUIRE(loop_threads(three.threads(), block_count(three.particles().size(), Pass::particle_block)) == three.threads());
+    if (parallel_available) {
+        REQUIRE(three.pair_forces().chunks() == 3);
+        const std::size_t in_all = particles_spanning_chunks(three, 3, 3);
+        INFO("reorder " << reorder << ", shared " << three.pair_forces().shared_particles() << ", in all three chunks " << in_all);
+        REQUIRE(three.pair_forces().shared_particles() > 0);
+        if (!reorder) REQUIRE(in_all > 0);
+    }
+
+    REQUIRE(three.step_count() == one.step_count());
+    CHECK(same_bits(one.particles().position, three.particles().position));
+    CHECK(same_bits(one.particles().velocity, three.particles().velocity));
+    CHECK(same_bits(one.particles().force, three.particles().force));
+    CHECK(same_bits(one.particles().angular_velocity, three.particles().angular_velocity));
+    CHECK(std::memcmp(one.stress().data(), three.stress().data(), 9 * sizeof(double)) == 0);
+    CHECK(one.contacts_in_touch() == three.contacts_in_touch());
+    CHECK(std::memcmp(one.contacts().histories().data(), three.contacts().histories().data(),
                       one.contacts().histories().size_bytes()) == 0);
 }
 
