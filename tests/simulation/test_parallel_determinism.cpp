@@ -77,6 +77,39 @@ std::size_t count_state(const S& sim, NormalState state) {
     return n;
 }
 
+// The scene reached what it is meant to exercise, or bit-identity would prove little.
+template <class S>
+void require_scene_exercised(const S& sim) {
+    REQUIRE(sim.step_count() > 200);
+    REQUIRE(sim.neighbours().build_count() > 2);
+    REQUIRE(count_state(sim, NormalState::unloading) > 100);
+}
+
+// Both loops of the step ran on all of the simulation's threads (with OpenMP), not on fewer for
+// want of work.
+template <class S>
+void require_all_threads_used(const S& sim) {
+    using Pass = PairForcePass<Model, S::rotations>;
+    const std::size_t particle_blocks = block_count(sim.particles().size(), Pass::particle_block);
+    INFO("pairs " << sim.neighbours().num_pairs() << ", particle blocks " << particle_blocks);
+    REQUIRE(Pass::pair_loop_threads(sim.threads(), sim.neighbours().num_pairs()) == sim.threads());
+    REQUIRE(loop_threads(sim.threads(), particle_blocks) == sim.threads());
+}
+
+// The two runs are the same to the bit: particles, stress, contacts and histories.
+template <class S>
+void check_same_trajectory(const S& one, const S& other) {
+    REQUIRE(other.step_count() == one.step_count());
+    CHECK(same_bits(one.particles().position, other.particles().position));
+    CHECK(same_bits(one.particles().velocity, other.particles().velocity));
+    CHECK(same_bits(one.particles().force, other.particles().force));
+    CHECK(same_bits(one.particles().angular_velocity, other.particles().angular_velocity));
+    CHECK(std::memcmp(one.stress().data(), other.stress().data(), 9 * sizeof(double)) == 0);
+    CHECK(one.contacts_in_touch() == other.contacts_in_touch());
+    CHECK(std::memcmp(one.contacts().histories().data(), other.contacts().histories().data(),
+                      one.contacts().histories().size_bytes()) == 0);
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simulation][parallel]", Sim, RotatingSim) {
@@ -92,17 +125,9 @@ TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simu
     INFO("steps " << one.step_count() << ", contacts " << one.contacts_in_touch() << ", rebuilds "
                   << one.neighbours().build_count() << ", unloading " << count_state(one, NormalState::unloading)
                   << ", detached " << count_state(one, NormalState::detached));
-    // The scene must reach what it is meant to exercise, or bit-identity would prove little.
-    REQUIRE(one.step_count() > 200);
-    REQUIRE(one.neighbours().build_count() > 2);
-    REQUIRE(count_state(one, NormalState::unloading) > 100);
+    require_scene_exercised(one);
     REQUIRE(one.contacts().count_active() > 300);
-    // Both loops of the step ran on two threads (with OpenMP), not serially for want of work.
-    using Pass = PairForcePass<Model, TestType::rotations>;
-    const std::size_t particle_blocks = block_count(two.particles().size(), Pass::particle_block);
-    INFO("pairs " << two.neighbours().num_pairs() << ", particle blocks " << particle_blocks);
-    REQUIRE(Pass::pair_loop_threads(two.threads(), two.neighbours().num_pairs()) == two.threads());
-    REQUIRE(loop_threads(two.threads(), particle_blocks) == two.threads());
+    require_all_threads_used(two);
     // Both ways of adding a force ran: straight onto particles, and through the gather.
     const std::size_t shared = two.pair_forces().shared_particles();
     INFO("reorder " << reorder << ", shared particles " << shared << " of " << two.particles().size());
@@ -112,16 +137,10 @@ TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simu
         REQUIRE(shared < two.particles().size());
     }
 
-    REQUIRE(two.step_count() == one.step_count());
-    CHECK(same_bits(one.particles().position, two.particles().position));
-    CHECK(same_bits(one.particles().velocity, two.particles().velocity));
-    CHECK(same_bits(one.particles().force, two.particles().force));
-    CHECK(same_bits(one.particles().angular_velocity, two.particles().angular_velocity));
-    CHECK(std::memcmp(one.stress().data(), two.stress().data(), 9 * sizeof(double)) == 0);
-    CHECK(one.contacts_in_touch() == two.contacts_in_touch());
-    CHECK(std::memcmp(one.contacts().histories().data(), two.contacts().histories().data(),
-                      one.contacts().histories().size_bytes()) == 0);
+    check_same_trajectory(one, two);
 }
+
+namespace {
 
 // 4000 of them: over 12288 listed pairs (six grains of 2048 entries), so three threads each get
 // at least two grains of the pair loop, and the particle loops eight blocks of 512.
@@ -155,6 +174,8 @@ std::size_t particles_spanning_chunks(const S& sim, std::size_t chunks, std::siz
     }));
 }
 
+}  // namespace
+
 TEMPLATE_TEST_CASE("Three threads give the bits of one, with particles whose entries lie in all three chunks",
                    "[simulation][parallel]", Sim, RotatingSim) {
     if (!parallel_available) WARN("built without OpenMP: both runs are serial, the test only checks the blocked reductions");
@@ -167,13 +188,8 @@ TEMPLATE_TEST_CASE("Three threads give the bits of one, with particles whose ent
     REQUIRE(three.threads() == (parallel_available ? 3 : 1));
     run_scene(one);
     run_scene(three);
-    REQUIRE(one.step_count() > 200);
-    REQUIRE(one.neighbours().build_count() > 2);
-    REQUIRE(count_state(one, NormalState::unloading) > 100);
-    using Pass = PairForcePass<Model, TestType::rotations>;
-    INFO("pairs " << three.neighbours().num_pairs() << ", particles " << three.particles().size());
-    REQUIRE(Pass::pair_loop_threads(three.threads(), three.neighbours().num_pairs()) == three.threads());
-    REQUIRE(loop_threads(three.threads(), block_count(three.particles().size(), Pass::particle_block)) == three.threads());
+    require_scene_exercised(one);
+    require_all_threads_used(three);
     if (parallel_available) {
         REQUIRE(three.pair_forces().chunks() == 3);
         const std::size_t in_all = particles_spanning_chunks(three, 3, 3);
@@ -182,15 +198,7 @@ TEMPLATE_TEST_CASE("Three threads give the bits of one, with particles whose ent
         if (!reorder) REQUIRE(in_all > 0);
     }
 
-    REQUIRE(three.step_count() == one.step_count());
-    CHECK(same_bits(one.particles().position, three.particles().position));
-    CHECK(same_bits(one.particles().velocity, three.particles().velocity));
-    CHECK(same_bits(one.particles().force, three.particles().force));
-    CHECK(same_bits(one.particles().angular_velocity, three.particles().angular_velocity));
-    CHECK(std::memcmp(one.stress().data(), three.stress().data(), 9 * sizeof(double)) == 0);
-    CHECK(one.contacts_in_touch() == three.contacts_in_touch());
-    CHECK(std::memcmp(one.contacts().histories().data(), three.contacts().histories().data(),
-                      one.contacts().histories().size_bytes()) == 0);
+    check_same_trajectory(one, three);
 }
 
 TEST_CASE("Re-numbering particles in cell order leaves the trajectory unchanged but for rounding", "[simulation][parallel]") {
