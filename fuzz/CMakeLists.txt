@@ -114,6 +114,16 @@ endfunction()
 
 powdem_add_fuzzer(fuzz_checkpoint SOURCES fuzz_checkpoint.cpp DICT dict/checkpoint.dict
                   LIBRARIES CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The whole seed checkpoints must restore as given (run_fuzzer.cmake, MODE=restore): the target
+# mirrors powdem-compact's restore, and a section the tool changed would otherwise leave the
+# fuzzer starting from refusals (so it did, for the rows journal, until the ninth session of issue 13).
+add_test(NAME fuzz/fuzz_checkpoint/seeds_restore
+         COMMAND "${CMAKE_COMMAND}" -DMODE=restore -DFUZZER=$<TARGET_FILE:fuzz_checkpoint>
+                 -DSEEDS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/fuzz_checkpoint
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz_checkpoint.run -DTIMEOUT=${POWDEM_FUZZ_TIMEOUT}
+                 -DRSS_LIMIT_MB=${POWDEM_FUZZ_RSS_LIMIT_MB} -P "${_powdem_fuzz_runner}")
+set_tests_properties(fuzz/fuzz_checkpoint/seeds_restore PROPERTIES LABELS fuzz TIMEOUT 300
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 powdem_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp DICT dict/toml.dict LIBRARIES powdem_fuzz_toml nlohmann_json::nlohmann_json)
 powdem_add_fuzzer(fuzz_command_line SOURCES fuzz_command_line.cpp DICT dict/command_line.dict
                   LIBRARIES powdem_fuzz_toml CLI11::CLI11 nlohmann_json::nlohmann_json)

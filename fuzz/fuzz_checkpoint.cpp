@@ -50,6 +50,7 @@
 #include "powdem/core/error.hpp"
 #include "powdem/core/parameter_fingerprint.hpp"
 #include "powdem/io/checkpoint.hpp"
+#include "powdem/io/record_journal.hpp"
 #include "powdem/simulation/simulation.hpp"
 #include "powdem/simulation/simulation_failure.hpp"
 
@@ -140,7 +141,14 @@ void read_tool_sections(const powdem::CheckpointSections& c, powdem::CompactionP
     protocol.restore(c.get_value<powdem::CompactionProtocolState>("powdem.compaction_protocol"));
     (void)c.get_value<std::array<double, 9>>("powdem-compact.initial_cell");
     (void)c.get_value<powdem_compact::Clocks>("powdem-compact.clocks");
-    (void)c.get_values<powdem::Observation>("powdem-compact.rows");
+    if (c.contains("powdem-compact.rows_journal")) {
+        // A --checkpoint-every checkpoint: the rows are in <out>/rows.journal, which is not part of
+        // the input. The tool reads that file against this mark (RecordJournal::read, whose refusals
+        // tests/io/test_record_journal.cpp covers); here the mark itself is decoded.
+        (void)c.get_value<powdem::JournalMark>("powdem-compact.rows_journal");
+    } else {  // a --save-compacted file, or a checkpoint written before the journal: the rows inline
+        (void)c.get_values<powdem::Observation>("powdem-compact.rows");
+    }
     (void)c.get_values<powdem_compact::StageReport>("powdem-compact.stages");
     at = c.get_value<powdem::StagePosition>("powdem.stage_position");
 }

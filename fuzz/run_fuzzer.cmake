@@ -1,6 +1,6 @@
 # Runs one libFuzzer target for CTest (fuzz/CMakeLists.txt).
 #
-#   cmake -DMODE=fuzz|replay -DFUZZER=<exe> -DSEEDS=<dir> -DREGRESSIONS=<dir> -DWORK_DIR=<dir>
+#   cmake -DMODE=fuzz|replay|restore -DFUZZER=<exe> -DSEEDS=<dir> -DREGRESSIONS=<dir> -DWORK_DIR=<dir>
 #         [-DDICT=<file>] -DTIMEOUT=<s> -DRSS_LIMIT_MB=<MB> [-DSECONDS=<s>] -P run_fuzzer.cmake
 #
 # MODE=fuzz:   copies SEEDS into a fresh WORK_DIR/corpus (new inputs are written there, never into
@@ -8,7 +8,10 @@
 #              oom-*) go to WORK_DIR/artifacts/ and are kept across runs.
 # MODE=replay: runs every file of SEEDS and REGRESSIONS once, one process each (libFuzzer given
 #              a file, not a folder, executes it and writes nothing), and names every one that fails.
-# Either fails on a non-zero exit of the fuzzer.
+# MODE=restore (fuzz_checkpoint): runs every whole checkpoint of SEEDS (*.ckpt) once with
+#              POWDEM_FUZZ_VERBOSE=1 and fails unless each is restored as given: a seed the target
+#              refuses starts the fuzzer at a refusal, so the target no longer does what the tool does.
+# Each fails on a non-zero exit of the fuzzer.
 cmake_minimum_required(VERSION 3.25)
 
 foreach(_var IN ITEMS MODE FUZZER SEEDS WORK_DIR TIMEOUT RSS_LIMIT_MB)
@@ -73,6 +76,28 @@ elseif(MODE STREQUAL "replay")
     list(JOIN _failed "\n  " _failed_text)
     message(FATAL_ERROR "${_name}: ${_failed_count} of ${_count} inputs fail:\n  ${_failed_text}")
   endif()
+elseif(MODE STREQUAL "restore")
+  file(GLOB _inputs LIST_DIRECTORIES false "${SEEDS}/*.ckpt")
+  list(LENGTH _inputs _count)
+  if(_count EQUAL 0)
+    message(FATAL_ERROR "run_fuzzer.cmake: no *.ckpt in ${SEEDS}")
+  endif()
+  file(MAKE_DIRECTORY "${WORK_DIR}")
+  set(_failed "")
+  foreach(_input IN LISTS _inputs)
+    execute_process(COMMAND "${CMAKE_COMMAND}" -E env POWDEM_FUZZ_VERBOSE=1 "${FUZZER}" ${_limits} "${_input}"
+                    WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE _rc ERROR_VARIABLE _err)
+    if(NOT _rc EQUAL 0 OR NOT _err MATCHES "as given: restored")
+      string(REGEX MATCH "as given: [^\n]*" _said "${_err}")
+      list(APPEND _failed "${_input} (exit ${_rc}, ${_said})")
+    endif()
+  endforeach()
+  list(LENGTH _failed _failed_count)
+  if(_failed_count GREATER 0)
+    list(JOIN _failed "\n  " _failed_text)
+    message(FATAL_ERROR "${_name}: ${_failed_count} of ${_count} seed checkpoints are not restored:\n  ${_failed_text}")
+  endif()
+  message(STATUS "${_name}: all ${_count} seed checkpoints restored")
 else()
-  message(FATAL_ERROR "run_fuzzer.cmake: MODE = '${MODE}', expected fuzz or replay")
+  message(FATAL_ERROR "run_fuzzer.cmake: MODE = '${MODE}', expected fuzz, replay or restore")
 endif()
