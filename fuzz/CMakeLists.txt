@@ -70,6 +70,9 @@ endif()
 include("${PROJECT_SOURCE_DIR}/cmake/PowdemDevOptions.cmake")  # warnings and -march, as for the tests
 
 set(_powdem_fuzz_runner "${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake")
+# halt_on_error/abort_on_error: a sanitizer report is a crash libFuzzer saves and exits on.
+set(_powdem_fuzz_env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0"
+                     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 # powdem_add_fuzzer(<target> SOURCES <cpp>... [DICT <file>] [LIBRARIES <lib>...])
 function(powdem_add_fuzzer target)
@@ -98,32 +101,28 @@ function(powdem_add_fuzzer target)
   set(_common -DFUZZER=$<TARGET_FILE:${target}> -DSEEDS=${_corpus} -DREGRESSIONS=${_regressions}
               -DWORK_DIR=${_work} -DDICT=${_dict} -DTIMEOUT=${POWDEM_FUZZ_TIMEOUT}
               -DRSS_LIMIT_MB=${POWDEM_FUZZ_RSS_LIMIT_MB})
-  # halt_on_error/abort_on_error: a sanitizer report is a crash libFuzzer saves and exits on.
-  set(_env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0"
-           "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
   add_test(NAME fuzz/${target} COMMAND "${CMAKE_COMMAND}" ${_common} -DMODE=fuzz -DSECONDS=${POWDEM_FUZZ_SECONDS}
                                        -P "${_powdem_fuzz_runner}")
   # The margin covers loading the corpus and libFuzzer's own shutdown after -max_total_time.
   math(EXPR _limit "${POWDEM_FUZZ_SECONDS} + 120")
-  set_tests_properties(fuzz/${target} PROPERTIES LABELS fuzz TIMEOUT ${_limit} ENVIRONMENT "${_env}")
+  set_tests_properties(fuzz/${target} PROPERTIES LABELS fuzz TIMEOUT ${_limit} ENVIRONMENT "${_powdem_fuzz_env}")
 
   add_test(NAME fuzz/${target}/replay COMMAND "${CMAKE_COMMAND}" ${_common} -DMODE=replay -P "${_powdem_fuzz_runner}")
-  set_tests_properties(fuzz/${target}/replay PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${_env}")
+  set_tests_properties(fuzz/${target}/replay PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${_powdem_fuzz_env}")
 endfunction()
 
 powdem_add_fuzzer(fuzz_checkpoint SOURCES fuzz_checkpoint.cpp DICT dict/checkpoint.dict
                   LIBRARIES CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The whole seed checkpoints must restore as given (run_fuzzer.cmake, MODE=restore): the target
 # mirrors powdem-compact's restore, and a section the tool changed would otherwise leave the
-# fuzzer starting from refusals (so it did, for the rows journal, until the ninth session of issue 13).
+# fuzzer starting from refusals.
 add_test(NAME fuzz/fuzz_checkpoint/seeds_restore
          COMMAND "${CMAKE_COMMAND}" -DMODE=restore -DFUZZER=$<TARGET_FILE:fuzz_checkpoint>
                  -DSEEDS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/fuzz_checkpoint
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz_checkpoint.run -DTIMEOUT=${POWDEM_FUZZ_TIMEOUT}
                  -DRSS_LIMIT_MB=${POWDEM_FUZZ_RSS_LIMIT_MB} -P "${_powdem_fuzz_runner}")
-set_tests_properties(fuzz/fuzz_checkpoint/seeds_restore PROPERTIES LABELS fuzz TIMEOUT 300
-                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+set_tests_properties(fuzz/fuzz_checkpoint/seeds_restore PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${_powdem_fuzz_env}")
 powdem_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp DICT dict/toml.dict LIBRARIES powdem_fuzz_toml nlohmann_json::nlohmann_json)
 powdem_add_fuzzer(fuzz_command_line SOURCES fuzz_command_line.cpp DICT dict/command_line.dict
                   LIBRARIES powdem_fuzz_toml CLI11::CLI11 nlohmann_json::nlohmann_json)
