@@ -151,6 +151,7 @@ void read_tool_sections(const powdem::CheckpointSections& c, powdem::CompactionP
     }
     (void)c.get_values<powdem_compact::StageReport>("powdem-compact.stages");
     at = c.get_value<powdem::StagePosition>("powdem.stage_position");
+    powdem::require_stage_position(at, protocol.stages().size());
 }
 
 // Experiment::restore_checked on the bytes: either inputs record ("powdem-compact.scene", a checkpoint

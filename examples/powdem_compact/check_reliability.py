@@ -149,6 +149,19 @@ def case_folder(a):
     check(snapshot(out) == done, "refused runs left every file of the first run byte for byte (scene.toml included)")
     # A checkpoint that is not a compacted state is bad input (exit 2), not a failed run (exit 1).
     refused(a, a.dir / "never", TINY + ["--from-compacted", str(out / "checkpoint.ckpt")], "--from-compacted")
+    # A checkpoint whose stage position is corrupt ('entered' = 2 under a correct checksum:
+    # fuzz/regressions/fuzz_checkpoint/stage_position_entered_2.ckpt, of the default scene at 20
+    # particles) is refused when it is restored, naming it, before the rows journal is cut or made anew.
+    corrupt = a.dir / "corrupt"
+    small = ["--particles", "20", "--observe-every", "2000", "--checkpoint-every", "500", "--quiet", "--no-plot"]
+    r = tool(a, *small, "--stop-after", "1000", "--out", str(corrupt))
+    check(r.returncode == 4 and (corrupt / "rows.journal").is_file(), f"a run stopped for resume (exit {r.returncode})")
+    shutil.copy(Path(__file__).resolve().parents[2] / "fuzz/regressions/fuzz_checkpoint/stage_position_entered_2.ckpt",
+                corrupt / "checkpoint.ckpt")
+    with open(corrupt / "rows.journal", "ab") as journal:
+        journal.write(b"torn")  # a record cut short after the checkpoint: a resume would cut it off
+    msg = refused(a, corrupt, small + ["--resume"], "StagePosition::entered", "(a corrupt checkpoint) ")
+    check("--resume" in msg, f"the refusal names --resume and its file ({msg.strip()[-160:]!r})")
     # --out naming a file, or a folder that cannot be created, is refused before any compute.
     refused(a, out / "summary.json", TINY, "--out")
     refused(a, Path("/proc/powdem-no-such-folder"), TINY, "--out")

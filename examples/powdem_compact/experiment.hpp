@@ -261,6 +261,7 @@ private:
         }
         reports_ = ck.sections.template get_values<StageReport>("powdem-compact.stages");
         at_ = ck.sections.template get_value<powdem::StagePosition>("powdem.stage_position");
+        powdem::require_stage_position(at_, protocol_.stages().size());  // before the journal is cut
         // The species the state was captured with (restore_state compares them).
         const bool wet = s_.adhesion_during_compaction || protocol_.adhesive_at(at_);
         sim_ = make_sim(wet, powdem::PeriodicCell<T>(ck.state.cell_matrix), ck.state.particles.position, ck.state.particles.radius,

@@ -172,3 +172,12 @@ TEST_CASE("run_stages refuses a start position that no run could have saved", "[
                       invalid_parameter);
     REQUIRE(sim.step_count() == 0);
 }
+
+TEST_CASE("require_stage_position names the field of a position no run could have saved", "[control]") {
+    // What run_stages checks first, and powdem-compact checks when it restores a checkpoint.
+    REQUIRE_NOTHROW(require_stage_position(StagePosition{2, 0, 0}, 2));  // the end: nothing left to run
+    REQUIRE_NOTHROW(require_stage_position(StagePosition{1, 7, 1}, 2));
+    REQUIRE_THROWS_WITH(require_stage_position(StagePosition{3, 0, 0}, 2),
+                        Catch::Contains("StagePosition::stage = 3") && Catch::Contains("[0, 2]"));
+    REQUIRE_THROWS_WITH(require_stage_position(StagePosition{0, 3, 2}, 2), Catch::Contains("StagePosition::entered = 2"));
+}

@@ -196,13 +196,10 @@ template <class Sim, class Obs = NoObserver, class Hook = NoHook>
     requires LoadingStage<Stage<Sim>, Sim>
 StagesResult run_stages(Sim& sim, std::span<Stage<Sim>> stages, Obs&& observer = {}, Hook&& hook = {}, StagePosition from = {}) {
     StagesResult result;
-    if (from.stage > stages.size()) {
-        throw invalid_parameter("powdem: run_stages: from.stage = " + std::to_string(from.stage) +
-                                " is outside the allowed range [0, " + std::to_string(stages.size()) + "]");
-    }
+    require_stage_position(from, stages.size());
     for (std::size_t k = from.stage; k < stages.size(); ++k) {
         Stage<Sim>& st = stages[k];
-        const bool resumed = k == from.stage && require_flag("StagePosition::entered", from.entered);
+        const bool resumed = k == from.stage && from.entered == 1;
         StageEvent ev{k, st.name, StageEventKind::begun, resumed ? from.stage_steps : 0, false, RunOutcome::stopped};
         const std::uint64_t before = ev.stage_steps;
         auto stopped_at = [&](StagePosition at) {

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <utility>
 
+#include "powdem/core/error.hpp"
 #include "powdem/core/types.hpp"
 
 namespace powdem {
@@ -57,5 +58,18 @@ struct StagePosition {
     std::uint64_t stage_steps = 0;
     std::uint8_t entered = 0;  ///< 1 once the stage's on_begin ran (a byte, not bool: a checkpoint holds it)
 };
+
+/// Throws invalid_parameter naming the field if `at` is no position a run of `stage_count` stages
+/// could have saved: a stage past the last (stage_count itself is the end: nothing left to run),
+/// or `entered` other than 0 or 1 (a corrupt checkpoint). run_stages() checks the position it
+/// starts from; a tool that restores one from a checkpoint checks it there, before it writes
+/// anything.
+inline void require_stage_position(const StagePosition& at, std::size_t stage_count) {
+    if (at.stage > stage_count) {
+        throw invalid_parameter("powdem: StagePosition::stage = " + std::to_string(at.stage) +
+                                " is outside the allowed range [0, " + std::to_string(stage_count) + "]");
+    }
+    (void)require_flag("StagePosition::entered", at.entered);
+}
 
 }  // namespace powdem
