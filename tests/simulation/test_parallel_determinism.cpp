@@ -80,6 +80,9 @@ std::size_t count_state(const S& sim, NormalState state) {
 // The scene reached what it is meant to exercise, or bit-identity would prove little.
 template <class S>
 void require_scene_exercised(const S& sim) {
+    INFO("steps " << sim.step_count() << ", contacts " << sim.contacts_in_touch() << ", rebuilds "
+                  << sim.neighbours().build_count() << ", unloading " << count_state(sim, NormalState::unloading)
+                  << ", detached " << count_state(sim, NormalState::detached));
     REQUIRE(sim.step_count() > 200);
     REQUIRE(sim.neighbours().build_count() > 2);
     REQUIRE(count_state(sim, NormalState::unloading) > 100);
@@ -94,6 +97,17 @@ void require_all_threads_used(const S& sim) {
     INFO("pairs " << sim.neighbours().num_pairs() << ", particle blocks " << particle_blocks);
     REQUIRE(Pass::pair_loop_threads(sim.threads(), sim.neighbours().num_pairs()) == sim.threads());
     REQUIRE(loop_threads(sim.threads(), particle_blocks) == sim.threads());
+}
+
+// Runs the scene on `one` (1 thread) and on `many` (made alike, with `threads`), then requires
+// that it exercised the law and that `many` used all its threads.
+template <class S>
+void run_both(S& one, S& many, int threads) {
+    REQUIRE(many.threads() == (parallel_available ? threads : 1));
+    run_scene(one);
+    run_scene(many);
+    require_scene_exercised(one);
+    require_all_threads_used(many);
 }
 
 // The two runs are the same to the bit: particles, stress, contacts and histories.
@@ -119,15 +133,8 @@ TEMPLATE_TEST_CASE("One and two threads give bit-identical trajectories", "[simu
     const bool reorder = GENERATE(false, true);
     TestType one = make<TestType>(1, reorder, threaded_packing());
     TestType two = make<TestType>(2, reorder, threaded_packing());
-    REQUIRE(two.threads() == (parallel_available ? 2 : 1));
-    run_scene(one);
-    run_scene(two);
-    INFO("steps " << one.step_count() << ", contacts " << one.contacts_in_touch() << ", rebuilds "
-                  << one.neighbours().build_count() << ", unloading " << count_state(one, NormalState::unloading)
-                  << ", detached " << count_state(one, NormalState::detached));
-    require_scene_exercised(one);
+    run_both(one, two, 2);
     REQUIRE(one.contacts().count_active() > 300);
-    require_all_threads_used(two);
     // Both ways of adding a force ran: straight onto particles, and through the gather.
     const std::size_t shared = two.pair_forces().shared_particles();
     INFO("reorder " << reorder << ", shared particles " << shared << " of " << two.particles().size());
@@ -185,11 +192,7 @@ TEMPLATE_TEST_CASE("Three threads give the bits of one, with particles whose ent
     const bool reorder = GENERATE(false, true);
     TestType one = make<TestType>(1, reorder, three_chunk_packing());
     TestType three = make<TestType>(3, reorder, three_chunk_packing());
-    REQUIRE(three.threads() == (parallel_available ? 3 : 1));
-    run_scene(one);
-    run_scene(three);
-    require_scene_exercised(one);
-    require_all_threads_used(three);
+    run_both(one, three, 3);
     if (parallel_available) {
         REQUIRE(three.pair_forces().chunks() == 3);
         const std::size_t in_all = particles_spanning_chunks(three, 3, 3);
